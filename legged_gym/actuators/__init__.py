@@ -1,0 +1,3 @@
+from legged_gym.actuators.biomechanical import BiomechanicalActuator, BiomechanicalActuatorCfg
+
+__all__ = ["BiomechanicalActuator", "BiomechanicalActuatorCfg"]

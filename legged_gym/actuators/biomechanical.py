@@ -1,0 +1,68 @@
+"""SATA's biomechanical torque model (paper Sec. III-A, Table III).
+
+The policy's action `a` is a torque request. Per joint and per physics substep
+(the action is held across substeps, as in the release):
+
+    activation   alpha_cur = tanh(a * kappa / tau_limit)
+    smoothing    alpha_t   = gamma * alpha_cur + (1 - gamma) * alpha_{t-1}
+    Hill muscle  tau       = tau_limit * alpha_t * (1 - sign(alpha_t) * qdot / qdot_limit)
+    fatigue      zeta_t    = (zeta_{t-1} + |tau| * dt) * beta
+
+Each stage can be switched off for the paper's ablations. The Hill factor is
+unbounded above (a joint moving against its activation exceeds 1), so only the
+motor's own torque bound (its MJCF ctrlrange) clips tau; the clipped tau is what
+the motors get and what the policy observes.
+"""
+
+from dataclasses import dataclass
+
+import torch
+
+
+@dataclass
+class BiomechanicalActuatorCfg:
+    kappa: float = 5.0  # action scale (release: action_scale)
+    gamma: float = 0.6  # smoothing ("hysteresis") of the activation
+    beta: float = 0.9  # fatigue decay per substep
+    qdot_limit: tuple[float, float, float] = (30.1, 30.1, 20.07)  # hip, thigh, calf [rad/s]
+    activation: bool = True  # tanh saturation; off: alpha = a * kappa / tau_limit
+    smoothing: bool = True  # off: alpha_t = alpha_cur
+    hill: bool = True  # off: tau = tau_limit * alpha
+    fatigue: bool = True  # off: zeta = 0
+
+
+class BiomechanicalActuator:
+    """Batched actuator state and equations, `(num_envs, num_joints)` torch tensors."""
+
+    def __init__(self, cfg: BiomechanicalActuatorCfg, num_envs: int, torque_bound: torch.Tensor, dt: float):
+        num_joints = torque_bound.shape[0]
+        if num_joints % 3:
+            raise ValueError(f"Expected hip, thigh, calf per leg; got {num_joints} joints.")
+        self.cfg = cfg
+        self.dt = dt
+        self.torque_bound = torque_bound
+        self.qdot_limit = torch.tensor(cfg.qdot_limit, dtype=torch.float32).repeat(num_joints // 3)
+        self.alpha = torch.zeros(num_envs, num_joints)  # activation alpha_t
+        self.zeta = torch.zeros(num_envs, num_joints)  # fatigue zeta_t
+        self.tau = torch.zeros(num_envs, num_joints)  # torque sent to the motors
+
+    def reset(self, env_ids: torch.Tensor, zeta0: torch.Tensor) -> None:
+        self.alpha[env_ids] = 0.0
+        self.tau[env_ids] = 0.0
+        self.zeta[env_ids] = zeta0 if self.cfg.fatigue else 0.0
+
+    def compute(self, action: torch.Tensor, qdot: torch.Tensor, tau_limit: float, hold: torch.Tensor) -> torch.Tensor:
+        """One substep: torques for joint velocities `qdot`; `hold` (num_envs,) marks lost actions."""
+        cfg = self.cfg
+        drive = action * (cfg.kappa / tau_limit)
+        alpha_cur = torch.tanh(drive) if cfg.activation else drive
+        alpha = cfg.gamma * alpha_cur + (1.0 - cfg.gamma) * self.alpha if cfg.smoothing else alpha_cur
+        # action loss: the activation keeps its previous value
+        self.alpha = torch.where(hold.unsqueeze(1), self.alpha, alpha)
+        tau = tau_limit * self.alpha
+        if cfg.hill:
+            tau = tau * (1.0 - torch.sign(self.alpha) * qdot / self.qdot_limit)
+        self.tau = torch.clamp(tau, -self.torque_bound, self.torque_bound)
+        if cfg.fatigue:
+            self.zeta = (self.zeta + self.tau.abs() * self.dt) * cfg.beta
+        return self.tau

@@ -1,0 +1,308 @@
+"""Base task: a torque-driven legged robot in batched MuJoCo, rsl-rl's VecEnv contract.
+
+`LeggedRobot` owns the step / reset / observation / reward plumbing. One policy
+step: the growth schedule picks 1 or 2 physics substeps; on each, the
+biomechanical actuator turns the held action into motor torques from the
+current joint velocities and the batch steps. Then the state is read back
+(NaN-safe), commands and pushes are updated, terminations and rewards computed,
+finished environments reset, and observations built. Reward terms are the
+subclass's `_reward_<name>` methods, weighted by `cfg.rewards.scales` x dt.
+A robot task subclasses this and states its joints, observations and rewards.
+"""
+
+import dataclasses
+
+import mujoco
+import numpy as np
+import torch
+from tensordict import TensorDict
+
+from legged_gym.actuators import BiomechanicalActuator
+from legged_gym.envs.base.legged_robot_config import LeggedRobotCfg
+from legged_gym.schedules import Growth
+from legged_gym.sim.batch_sim import BatchSim, build_model
+from legged_gym.sim.terrain import Terrain
+from legged_gym.utils.config import ConfigError
+from legged_gym.utils.math import quat_rotate_inverse, yaw_of
+
+# body-frame offsets of the terrain samples under the robot [m]
+_FOOTPRINT = torch.stack(torch.meshgrid(torch.linspace(-0.3, 0.3, 5), torch.linspace(-0.15, 0.15, 3),
+                                        indexing="ij"), -1).reshape(-1, 2)
+
+
+def _lowest_point(model: mujoco.MjModel, data: mujoco.MjData, geom: int, corners: np.ndarray) -> float:
+    """Lowest world z of a geom: exact for spheres and capsules, its bounding box otherwise."""
+    xmat = data.geom_xmat[geom].reshape(3, 3)
+    if model.geom_type[geom] in (mujoco.mjtGeom.mjGEOM_SPHERE, mujoco.mjtGeom.mjGEOM_CAPSULE):
+        radius, half_length = model.geom_size[geom, :2]
+        if model.geom_type[geom] == mujoco.mjtGeom.mjGEOM_SPHERE:
+            half_length = 0.0
+        return data.geom_xpos[geom, 2] - abs(xmat[2, 2]) * half_length - radius
+    centre, half = model.geom_aabb[geom, :3], model.geom_aabb[geom, 3:]
+    return (data.geom_xpos[geom] + (centre + corners * half) @ xmat.T)[:, 2].min()
+
+
+class LeggedRobot:
+    def __init__(self, cfg: LeggedRobotCfg, device: str = "cpu"):
+        if cfg.env.num_envs <= 0:
+            raise ConfigError(f"env.num_envs must be positive, got {cfg.env.num_envs}.")
+        self.cfg = cfg
+        self.device = torch.device(device)
+        self.num_envs = cfg.env.num_envs
+        self.rng = np.random.default_rng(cfg.env.seed)
+        self.gen = torch.Generator().manual_seed(cfg.env.seed)
+        self.terrain = Terrain(cfg.terrain, self.rng)
+        model = build_model(cfg.asset.file, self.terrain, cfg.sim.dt)
+        self.joint_names = [model.joint(j).name for j in model.actuator_trnid[:, 0]]
+        for name, limits in self._joint_ranges(self.joint_names).items():
+            model.joint(name).range[:] = limits
+        self.sim = BatchSim(model, self.num_envs, cfg.sim.threads, self.joint_names)
+        self.num_actions = len(self.joint_names)
+        self.growth = Growth(cfg.growth, cfg.sim.dt)
+        self.actuator = BiomechanicalActuator(cfg.actuator, self.num_envs,
+                                              torch.from_numpy(self.sim.torque_bound).float(), cfg.sim.dt)
+        self._randomize_dynamics()
+        self._init_buffers(model)
+        self._prepare_reward_functions()
+        self.reset_idx(torch.arange(self.num_envs))
+        self.compute_observations()
+
+    # ----- robot-specific hooks -------------------------------------------------------------
+    def _joint_ranges(self, joint_names: list[str]) -> dict[str, tuple[float, float]]:
+        """Hard joint limits the task imposes, by joint name."""
+        raise NotImplementedError
+
+    def _default_joint_pos(self, joint_names: list[str]) -> torch.Tensor:
+        raise NotImplementedError
+
+    def compute_observations(self) -> None:
+        """Fill `self.obs_dict` (a TensorDict of observation groups)."""
+        raise NotImplementedError
+
+    # ----- set-up ---------------------------------------------------------------------------
+    def _init_buffers(self, model: mujoco.MjModel) -> None:
+        n, cfg = self.num_envs, self.cfg
+        lo, hi = (torch.from_numpy(model.jnt_range[[model.joint(j).id for j in self.joint_names]]).float()
+                  .unbind(1))
+        self.dof_limits = torch.stack([lo, hi], 1)
+        mid, half = (lo + hi) / 2, (hi - lo) / 2 * cfg.asset.soft_limit_fraction
+        self.soft_dof_limits = torch.stack([mid - half, mid + half], 1)
+        self.default_dof_pos = self._default_joint_pos(self.joint_names)
+        self.spawn_height = max(cfg.init_state.base_height, self._lowest_lying_height(model))
+        self.env_origins = torch.from_numpy(self.terrain.spawn_origins(n, self.rng)).float()
+        self.actions = torch.zeros(n, self.num_actions)
+        self.last_actions = torch.zeros_like(self.actions)
+        self.commands = torch.zeros(n, 3)
+        self.episode_length_buf = torch.zeros(n, dtype=torch.long)
+        self.reset_buf = torch.zeros(n, dtype=torch.bool)
+        self.time_out_buf = torch.zeros(n, dtype=torch.bool)
+        self.step_dt = cfg.sim.dt
+        self._push_timer = 0.0
+        self.diverged_count = 0
+        self.diverged = torch.zeros(n, dtype=torch.bool)
+        self.termination_flags = {}
+        self.extras = {}
+        self._refresh_state()
+        self.last_dof_vel = torch.zeros_like(self.dof_vel)
+
+    def _lowest_lying_height(self, model: mujoco.MjModel) -> float:
+        """Lowest base height at which no collision geom is below the ground, over the reset-pose spread."""
+        data = mujoco.MjData(model)
+        collision = [g for g in range(model.ngeom) if model.geom(g).name.endswith("_collision")]
+        corners = np.array(np.meshgrid([-1, 1], [-1, 1], [-1, 1])).reshape(3, -1).T
+        lowest = 0.0
+        for scale in self.cfg.init_state.joint_scale_range:
+            data.qpos[:] = model.qpos0
+            data.qpos[self.sim.qpos_adr] = self.default_dof_pos.numpy() * scale
+            data.qpos[2] = 0.0
+            mujoco.mj_kinematics(model, data)
+            for g in collision:
+                lowest = min(lowest, _lowest_point(model, data, g, corners))
+        return float(-lowest) + 0.005
+
+    def _randomize_dynamics(self) -> None:
+        dr, n, r = self.cfg.domain_rand, self.num_envs, self.rng
+        self.added_mass = r.uniform(*dr.added_mass_range, n)
+        offset = np.stack([r.uniform(*dr.com_offset_x, n), r.uniform(*dr.com_offset_y, n),
+                           r.uniform(*dr.com_offset_z, n)], 1)
+        links = [self.sim.model.body(self.sim.model.jnt_bodyid[self.sim.model.joint(j).id]).name
+                 for j in self.joint_names]
+        link_dm = r.uniform(*dr.link_mass_range, (n, len(links)))
+        self.friction = r.uniform(*dr.friction_range, n)
+        self.sim.randomize(self.cfg.asset.base_body, self.added_mass, offset, links, link_dm, self.friction)
+
+    def _prepare_reward_functions(self) -> None:
+        scales = dataclasses.asdict(self.cfg.rewards.scales)
+        self.reward_scales, self.reward_functions = {}, {}
+        for name, weight in scales.items():
+            if weight == 0:
+                continue
+            fn = getattr(self, f"_reward_{name}", None)
+            if fn is None:
+                raise ConfigError(f"Reward '{name}' has a weight but {type(self).__name__} has no _reward_{name}.")
+            self.reward_scales[name] = weight * self.cfg.rewards.dt
+            self.reward_functions[name] = fn
+        self.episode_sums = {name: torch.zeros(self.num_envs) for name in self.reward_scales}
+
+    # ----- state ----------------------------------------------------------------------------
+    def _refresh_state(self) -> None:
+        """Read the batch's state into torch tensors; non-finite values become 0 (those envs reset)."""
+        qpos = torch.nan_to_num(torch.from_numpy(self.sim.qpos).float(), 0.0, 0.0, 0.0)
+        qvel = torch.nan_to_num(torch.from_numpy(self.sim.qvel).float(), 0.0, 0.0, 0.0)
+        self.base_pos = qpos[:, 0:3]
+        self.base_quat = qpos[:, 3:7]
+        self.dof_pos = qpos[:, 7:]
+        self.dof_vel = qvel[:, 6:]
+        self.base_lin_vel = quat_rotate_inverse(self.base_quat, qvel[:, 0:3])
+        self.base_ang_vel = qvel[:, 3:6]  # free joints keep angular velocity in the body frame
+        gravity = torch.tensor([[0.0, 0.0, -1.0]]).expand(self.num_envs, 3)
+        self.projected_gravity = quat_rotate_inverse(self.base_quat, gravity)
+        acc = torch.tensor(self.sim.sensordata[:, self.sim.acc_slice], dtype=torch.float32)
+        self.imu_acc = torch.nan_to_num(acc, 0.0, 0.0, 0.0)
+        self.base_height = self.base_pos[:, 2] - self._terrain_under(self.base_pos, self.base_quat).mean(1)
+
+    def _terrain_under(self, pos: torch.Tensor, quat: torch.Tensor) -> torch.Tensor:
+        """(n, 15) terrain heights on a grid under the body footprint, turned with the heading."""
+        yaw = yaw_of(quat)[:, None]
+        c, s = torch.cos(yaw), torch.sin(yaw)
+        x = pos[:, :1] + c * _FOOTPRINT[:, 0] - s * _FOOTPRINT[:, 1]
+        y = pos[:, 1:2] + s * _FOOTPRINT[:, 0] + c * _FOOTPRINT[:, 1]
+        return self.terrain.height_at(x, y)
+
+    @property
+    def G(self) -> float:
+        return self.growth.G
+
+    @property
+    def max_episode_length(self) -> int:
+        return int(np.ceil(self.cfg.env.episode_length_s * self.growth.f_policy))
+
+    # ----- rsl-rl VecEnv ---------------------------------------------------------------------
+    def get_observations(self) -> TensorDict:
+        return self.obs_dict.to(self.device)
+
+    def step(self, actions: torch.Tensor):
+        clip = self.cfg.env.clip_actions
+        self.actions = torch.nan_to_num(actions.detach().to("cpu", torch.float32)).clamp(-clip, clip)
+        hold = torch.rand(self.num_envs, generator=self.gen) < self.cfg.domain_rand.action_loss_prob
+        tau_limit = self.growth.tau_limit
+        substeps = self.growth.substeps()
+        diverged = np.zeros(self.num_envs, dtype=bool)
+        for _ in range(substeps):
+            qdot = torch.nan_to_num(torch.from_numpy(self.sim.qvel[:, 6:]).float(), 0.0, 0.0, 0.0)
+            self.sim.ctrl[:] = self.actuator.compute(self.actions, qdot, tau_limit, hold).numpy()
+            diverged |= self.sim.step()
+        self.step_dt = substeps * self.cfg.sim.dt
+        self._post_physics_step(diverged)
+        dev = self.device
+        return self.get_observations(), self.rew_buf.to(dev), self.reset_buf.to(dev), self.extras
+
+    def _post_physics_step(self, diverged: np.ndarray) -> None:
+        self.episode_length_buf += 1
+        finite = np.isfinite(self.sim.qpos).all(1) & np.isfinite(self.sim.qvel).all(1)
+        self.diverged = torch.from_numpy(diverged | ~finite)
+        self._refresh_state()
+        self._update_commands_and_pushes()
+        self.check_termination()
+        self.compute_reward()
+        env_ids = self.reset_buf.nonzero().flatten()
+        # rsl-rl ignores extras["log"] when "episode" is present: everything goes to "episode"
+        self.extras = {"time_outs": self.time_out_buf.to(self.device), "episode": self._growth_log()}
+        self.reset_idx(env_ids)
+        if len(env_ids):
+            self._refresh_state()
+        self.compute_observations()
+        self.last_actions = self.actions.clone()
+        self.last_dof_vel = self.dof_vel.clone()
+
+    def _growth_log(self) -> dict:
+        self.diverged_count += int(self.diverged.sum())
+        return {"Growth/G": self.G, "Growth/torque_limit": self.growth.tau_limit,
+                "Growth/policy_frequency": self.growth.f_policy, "Growth/step": float(self.growth.step_count),
+                "Sim/diverged_total": float(self.diverged_count)}
+
+    def _update_commands_and_pushes(self) -> None:
+        every = max(int(round(self.cfg.commands.resampling_time_s * self.growth.f_policy)), 1)
+        due = (self.episode_length_buf % every == 0).nonzero().flatten()
+        self._resample_commands(due)
+        self._push_timer += self.step_dt
+        if self.cfg.domain_rand.push_robots and self._push_timer >= self.cfg.domain_rand.push_interval_s:
+            self._push_timer = 0.0
+            self._push_robots()
+
+    def _push_robots(self) -> None:
+        """Kick every base: random planar linear and 3-D angular velocity, growing with G."""
+        dr, n = self.cfg.domain_rand, self.num_envs
+        lin, ang = dr.max_push_lin_vel * self.G, dr.max_push_ang_vel * self.G
+        self.sim.qvel[:, 0:2] = self.rng.uniform(-lin, lin, (n, 2))
+        self.sim.qvel[:, 3:6] = self.rng.uniform(-ang, ang, (n, 3))
+
+    def command_ranges(self) -> tuple[tuple[float, float], ...]:
+        """Command ranges at the current G: vx about its midpoint with half-width (max - min) G; vy, yaw x G."""
+        c, G = self.cfg.commands, self.G
+        mid, half = sum(c.lin_vel_x) / 2, (c.lin_vel_x[1] - c.lin_vel_x[0]) * G
+        vx = (max(mid - half, c.lin_vel_x[0]), min(mid + half, c.lin_vel_x[1]))
+        return vx, (c.lin_vel_y[0] * G, c.lin_vel_y[1] * G), (c.ang_vel_yaw[0] * G, c.ang_vel_yaw[1] * G)
+
+    def _resample_commands(self, env_ids: torch.Tensor) -> None:
+        if len(env_ids) == 0:
+            return
+        ranges = torch.tensor(self.command_ranges(), dtype=torch.float32)
+        u = torch.rand(len(env_ids), 3, generator=self.gen)
+        self.commands[env_ids] = ranges[:, 0] + u * (ranges[:, 1] - ranges[:, 0])
+
+    def check_termination(self) -> None:
+        margin = self.cfg.asset.termination_margin
+        flipped = self.projected_gravity[:, 2] > 0
+        beyond = ((self.dof_pos < self.dof_limits[:, 0] - margin) | (self.dof_pos > self.dof_limits[:, 1] + margin)).any(1)
+        self.time_out_buf = self.episode_length_buf >= self.max_episode_length
+        self.termination_flags = {"flipped": flipped, "joint_limit": beyond, "diverged": self.diverged,
+                                  "time_out": self.time_out_buf}
+        self.reset_buf = flipped | beyond | self.diverged | self.time_out_buf
+
+    def compute_reward(self) -> None:
+        self.rew_buf = torch.zeros(self.num_envs)
+        for name, fn in self.reward_functions.items():
+            term = fn() * self.reward_scales[name]
+            self.rew_buf += term
+            self.episode_sums[name] += term
+
+    # ----- resets -----------------------------------------------------------------------------
+    def reset_idx(self, env_ids: torch.Tensor) -> None:
+        """Reset environments `env_ids`: lying pose, fresh actuator state, commands; log their episodes."""
+        if len(env_ids) == 0:
+            return
+        self._log_episodes(env_ids)
+        ids = env_ids.numpy()
+        n = len(ids)
+        ip = self.cfg.init_state
+        qpos = np.zeros((n, self.sim.model.nq))
+        origins = self.env_origins[env_ids]
+        quat = torch.tensor([[1.0, 0.0, 0.0, 0.0]]).expand(n, 4)
+        ground = self._terrain_under(torch.cat([origins, torch.zeros(n, 1)], 1), quat).amax(1)
+        qpos[:, 0:2] = origins.numpy()
+        qpos[:, 2] = (ground + self.spawn_height).numpy()
+        qpos[:, 3] = 1.0
+        scale = ip.joint_scale_range[0] + torch.rand(n, self.num_actions, generator=self.gen) * (
+            ip.joint_scale_range[1] - ip.joint_scale_range[0])
+        qpos[:, 7:] = (self.default_dof_pos * scale).numpy()
+        self.sim.reset(ids, qpos, np.zeros((n, self.sim.model.nv)))
+        zeta0 = torch.rand(n, self.num_actions, generator=self.gen) * self.cfg.domain_rand.init_fatigue * self.G
+        self.actuator.reset(env_ids, zeta0)
+        self._resample_commands(env_ids)
+        self.actions[env_ids] = 0.0
+        self.last_actions[env_ids] = 0.0
+        self.last_dof_vel[env_ids] = 0.0
+        self.episode_length_buf[env_ids] = 0
+        self._reset_observation_state(env_ids)
+
+    def _reset_observation_state(self, env_ids: torch.Tensor) -> None:
+        """Clear per-env observation memory (history, lost observations); subclasses extend."""
+
+    def _log_episodes(self, env_ids: torch.Tensor) -> None:
+        episode = self.extras.setdefault("episode", {})
+        for name, sums in self.episode_sums.items():
+            episode[f"rew_{name}"] = sums[env_ids].mean() / self.cfg.env.episode_length_s
+            sums[env_ids] = 0.0
+        for name, flags in self.termination_flags.items():
+            episode[f"termination_{name}"] = flags[env_ids].float().mean()

@@ -1,0 +1,144 @@
+"""Configuration of a torque-driven legged robot task, as typed dataclasses.
+
+Defaults are the SATA paper's numbers (facts sheet sections 1-5) where the
+paper gives them; a robot task subclasses `LeggedRobotCfg` and states only what
+differs. Any field can be overridden from the command line (`--set
+section.field=value`) and every run dumps the resolved tree to YAML.
+"""
+
+from dataclasses import dataclass, field
+from typing import Optional
+
+from legged_gym import LEGGED_GYM_ROOT_DIR
+from legged_gym.actuators import BiomechanicalActuatorCfg
+from legged_gym.schedules import GrowthCfg
+from legged_gym.sim.terrain import TerrainCfg
+
+
+@dataclass
+class EnvCfg:
+    num_envs: int = 4096
+    episode_length_s: float = 10.0
+    seed: int = 1
+    clip_actions: float = 100.0
+
+
+@dataclass
+class SimCfg:
+    dt: float = 0.005  # [s] physics step (200 Hz)
+    threads: int = 0  # mujoco.batch threads; 0: all cores
+
+
+@dataclass
+class AssetCfg:
+    file: str = f"{LEGGED_GYM_ROOT_DIR}/resources/robots/go2/go2.xml"
+    base_body: str = "base"
+    # SATA's restricted ranges, the hard limits of its torque model [rad]
+    hip_range: tuple[float, float] = (-1.0472, 1.0472)
+    front_thigh_range: tuple[float, float] = (0.0, 1.5)
+    rear_thigh_range: tuple[float, float] = (0.0, 2.0)
+    calf_range: tuple[float, float] = (-2.7227, -0.83776)
+    termination_margin: float = 0.05  # [rad] beyond a limit ends the episode
+    soft_limit_fraction: float = 0.9  # soft limits: this share of the range about its middle
+
+
+@dataclass
+class InitStateCfg:
+    base_height: float = 0.10  # [m] above the terrain; raised to the lowest non-penetrating height
+    hip: float = 0.1  # [rad] left legs; right legs mirrored
+    thigh: float = 1.45
+    calf: float = -2.5
+    joint_scale_range: tuple[float, float] = (0.95, 1.05)  # reset joints = default x U(range)
+
+
+@dataclass
+class CommandsCfg:
+    resampling_time_s: float = 5.0
+    lin_vel_x: tuple[float, float] = (-0.5, 1.5)  # [m/s]
+    lin_vel_y: tuple[float, float] = (-0.5, 0.5)  # [m/s]
+    ang_vel_yaw: tuple[float, float] = (-1.5, 1.5)  # [rad/s]
+
+
+@dataclass
+class DomainRandCfg:
+    added_mass_range: tuple[float, float] = (-1.0, 5.0)  # [kg] point mass on the base
+    com_offset_x: tuple[float, float] = (-0.2, 0.2)  # [m] where that mass sits
+    com_offset_y: tuple[float, float] = (-0.1, 0.1)
+    com_offset_z: tuple[float, float] = (-0.1, 0.1)
+    link_mass_range: tuple[float, float] = (-1 / 16, 5 / 16)  # [kg] on every leg link
+    friction_range: tuple[float, float] = (0.5, 1.25)
+    push_robots: bool = True
+    push_interval_s: float = 4.0
+    max_push_lin_vel: float = 1.5  # [m/s] x G
+    max_push_ang_vel: float = 1.0  # [rad/s] x G
+    init_fatigue: float = 0.2  # initial zeta ~ U(0, init_fatigue x G)
+    action_loss_prob: float = 0.1  # the activation keeps its previous value
+    obs_loss_prob: float = 0.1  # the observation keeps its previous value
+
+
+@dataclass
+class ObsScalesCfg:
+    lin_vel: float = 2.0
+    ang_vel: float = 0.25
+    dof_pos: float = 1.0
+    dof_vel: float = 0.05
+    commands: tuple[float, float, float] = (2.0, 2.0, 0.25)
+    clip_observations: float = 100.0
+
+
+@dataclass
+class NoiseCfg:
+    add_noise: bool = True
+    noise_level: float = 1.5  # multiplies every scale below
+    lin_vel: float = 0.1  # uniform half-widths, before the observation scale
+    ang_vel: float = 0.2
+    gravity: float = 0.2
+    dof_pos: float = 0.01
+    dof_vel: float = 1.5
+    fatigue: float = 0.05
+
+
+@dataclass
+class RewardScalesCfg:
+    """Weights of the `_reward_<name>` terms; each is multiplied by `rewards.dt`. 0 disables a term."""
+    tracking_x: float = 10.0
+    tracking_y: float = 5.0
+    tracking_yaw: float = 5.0
+    base_height: float = 5.0
+    roll: float = -5.0
+    vertical_vel: float = -5.0
+    joint_limits: float = -5.0
+    fatigue: float = -0.05
+    joint_acc: float = -1e-6
+
+
+@dataclass
+class RewardsCfg:
+    scales: RewardScalesCfg = field(default_factory=RewardScalesCfg)
+    dt: float = 0.005  # [s] every weight is multiplied by this
+    form: str = "paper"  # "paper" or "release": tracking-x and base-height posture forms
+    base_height_target: float = 0.3  # [m] h_t
+    tracking_sharpness: float = 4.0  # phi(x) = exp(-sharpness |x|)
+
+
+@dataclass
+class EstimatorObsCfg:
+    history_length: int = 11  # frames of [q, qdot, acc, w, g]
+
+
+@dataclass
+class LeggedRobotCfg:
+    env: EnvCfg = field(default_factory=EnvCfg)
+    sim: SimCfg = field(default_factory=SimCfg)
+    terrain: TerrainCfg = field(default_factory=TerrainCfg)
+    asset: AssetCfg = field(default_factory=AssetCfg)
+    init_state: InitStateCfg = field(default_factory=InitStateCfg)
+    actuator: BiomechanicalActuatorCfg = field(default_factory=BiomechanicalActuatorCfg)
+    growth: GrowthCfg = field(default_factory=GrowthCfg)
+    commands: CommandsCfg = field(default_factory=CommandsCfg)
+    domain_rand: DomainRandCfg = field(default_factory=DomainRandCfg)
+    obs_scales: ObsScalesCfg = field(default_factory=ObsScalesCfg)
+    noise: NoiseCfg = field(default_factory=NoiseCfg)
+    rewards: RewardsCfg = field(default_factory=RewardsCfg)
+    estimator: EstimatorObsCfg = field(default_factory=EstimatorObsCfg)
+    name: Optional[str] = None  # the registered task name, filled in by the registry

@@ -1,0 +1,128 @@
+"""The go2_sata task: SATA's 60-value observation, estimator history and its 9 reward terms.
+
+Observation (paper Sec. III-B), scaled and noised as in legged_gym:
+    [v (3), w (3), g (3), q - q_default (12), qdot (12), cmd (3), tau (12), zeta (12)]
+v is the simulator's velocity here; at deployment an estimator supplies it from
+the `estimator_history` group (11 frames of [q, qdot, acc, w, g]).
+Rewards (Tables I and II) in the paper's growth-adjusted form; `rewards.form =
+"release"` switches tracking-x and the base-height posture part to the forms of
+the authors' release (see docs/rewards.md).
+"""
+
+import torch
+from tensordict import TensorDict
+
+from legged_gym.envs.base.legged_robot import LeggedRobot
+
+ACC_SCALE = 0.1  # IMU specific force [m/s^2] to O(1) estimator inputs
+
+
+class Go2Sata(LeggedRobot):
+    # ----- joints -----------------------------------------------------------------------------
+    def _joint_ranges(self, joint_names):
+        a = self.cfg.asset
+        def limits(name):
+            if "hip" in name:
+                return a.hip_range
+            if "thigh" in name:
+                return a.front_thigh_range if name.startswith("F") else a.rear_thigh_range
+            return a.calf_range
+        return {name: limits(name) for name in joint_names}
+
+    def _default_joint_pos(self, joint_names):
+        ip = self.cfg.init_state
+        def default(name):
+            if "hip" in name:
+                return ip.hip if name[1] == "L" else -ip.hip
+            return ip.thigh if "thigh" in name else ip.calf
+        return torch.tensor([default(n) for n in joint_names])
+
+    # ----- observations -------------------------------------------------------------------------
+    def _init_buffers(self, model):
+        super()._init_buffers(model)
+        s, nz = self.cfg.obs_scales, self.cfg.noise
+        j = self.num_actions
+        self.obs_scale = torch.cat([torch.full((3,), s.lin_vel), torch.full((3,), s.ang_vel), torch.ones(3),
+                                    torch.full((j,), s.dof_pos), torch.full((j,), s.dof_vel),
+                                    torch.tensor(s.commands), torch.ones(2 * j)])
+        self.noise_scale = nz.noise_level * torch.cat([
+            torch.full((3,), nz.lin_vel), torch.full((3,), nz.ang_vel), torch.full((3,), nz.gravity),
+            torch.full((j,), nz.dof_pos), torch.full((j,), nz.dof_vel), torch.zeros(3 + j),
+            torch.full((j,), nz.fatigue)]) * self.obs_scale
+        self.privileged = torch.from_numpy(self.friction).float()[:, None], torch.from_numpy(self.added_mass).float()[:, None]
+        self.num_obs = self.obs_scale.shape[0]
+        self.policy_obs = torch.zeros(self.num_envs, self.num_obs)
+        frame = 2 * j + 9
+        self.history = torch.zeros(self.num_envs, self.cfg.estimator.history_length, frame)
+        self.fresh = torch.ones(self.num_envs, dtype=torch.bool)
+
+    def _reset_observation_state(self, env_ids):
+        self.fresh[env_ids] = True
+
+    def compute_observations(self):
+        clip = self.cfg.obs_scales.clip_observations
+        clean = torch.cat([self.base_lin_vel, self.base_ang_vel, self.projected_gravity,
+                           self.dof_pos - self.default_dof_pos, self.dof_vel, self.commands,
+                           self.actuator.tau, self.actuator.zeta], 1) * self.obs_scale
+        noisy = clean
+        if self.cfg.noise.add_noise:
+            noisy = clean + (2 * torch.rand(clean.shape, generator=self.gen) - 1) * self.noise_scale
+        # observation loss: the policy sees its previous observation again
+        lost = (torch.rand(self.num_envs, generator=self.gen) < self.cfg.domain_rand.obs_loss_prob) & ~self.fresh
+        self.policy_obs = torch.where(lost[:, None], self.policy_obs, noisy).clamp(-clip, clip)
+        self._push_history(noisy)
+        self.fresh[:] = False
+        critic = torch.cat([clean.clamp(-clip, clip), self.base_height[:, None], *self.privileged], 1)
+        self.obs_dict = TensorDict({
+            "policy": self.policy_obs,
+            "critic": critic,
+            "estimator_history": self.history.flatten(1),
+            "estimator_target": self.base_lin_vel.clone(),
+        }, batch_size=[self.num_envs])
+
+    def _push_history(self, noisy):
+        """Append [q, qdot, acc, w, g] (noisy, scaled) to the estimator history; fresh envs fill it."""
+        j = self.num_actions
+        frame = torch.cat([noisy[:, 9:9 + 2 * j], self.imu_acc * ACC_SCALE, noisy[:, 3:9]], 1)
+        self.history = torch.cat([self.history[:, 1:], frame[:, None]], 1)
+        self.history[self.fresh] = frame[self.fresh, None]
+
+    # ----- rewards: phi(x) = exp(-4 |x|); weights x dt come from the config -----------------------
+    def _phi(self, x):
+        return torch.exp(-self.cfg.rewards.tracking_sharpness * x.abs())
+
+    def _reward_tracking_x(self):
+        G, vx, cmd = self.G, self.base_lin_vel[:, 0], self.commands[:, 0]
+        vmid = sum(self.cfg.commands.lin_vel_x) / 2
+        if self.cfg.rewards.form == "release":
+            return self._phi(vx - vmid * max(1 - 2 * G, 0.0) - cmd * min(2 * G, 1.0))
+        return self._phi(vx - vmid) * (1 - G) + self._phi(vx - cmd) * (1 + G)
+
+    def _reward_tracking_y(self):
+        return self._phi(self.base_lin_vel[:, 1] - self.commands[:, 1]) * self.G
+
+    def _reward_tracking_yaw(self):
+        return self._phi(self.base_ang_vel[:, 2] - self.commands[:, 2]) * self.G
+
+    def _reward_base_height(self):
+        G, gx = self.G, self.projected_gravity[:, 0]
+        height = torch.clamp(self.base_height, max=self.cfg.rewards.base_height_target) * (1 + G)
+        if self.cfg.rewards.form == "release":
+            return height - torch.clamp(gx, min=min(0.0, -0.2 * (1.5 - 2 * G)))
+        return height - torch.clamp(gx, min=-min(0.0, 0.2 * (1.5 - 2 * G)))
+
+    def _reward_roll(self):
+        return self.projected_gravity[:, 1].abs()
+
+    def _reward_vertical_vel(self):
+        return self.base_lin_vel[:, 2].square()
+
+    def _reward_joint_limits(self):
+        lo, hi = self.soft_dof_limits.unbind(1)
+        return ((lo - self.dof_pos).clamp(min=0) + (self.dof_pos - hi).clamp(min=0)).sum(1)
+
+    def _reward_fatigue(self):
+        return (self.actuator.zeta * (self.actions * self.cfg.actuator.kappa).abs()).sum(1)
+
+    def _reward_joint_acc(self):
+        return ((self.last_dof_vel - self.dof_vel) / self.step_dt).square().sum(1)

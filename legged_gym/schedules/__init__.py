@@ -1,0 +1,3 @@
+from legged_gym.schedules.growth import Growth, GrowthCfg
+
+__all__ = ["Growth", "GrowthCfg"]

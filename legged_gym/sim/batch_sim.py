@@ -1,0 +1,140 @@
+"""The robot on its terrain, as `num_envs` simulations of one `mujoco.batch.Batch`.
+
+State is read and written through the batch's live `(num_envs, ...)` views;
+per-simulation dynamics (masses, inertias, friction) through `expand`. The
+robot's collision geoms (names ending in `_collision`) touch only the ground,
+through explicit contact pairs, so no broadphase runs.
+"""
+
+import mujoco
+import numpy as np
+from mujoco import batch as mj_batch
+
+from legged_gym.sim.terrain import Terrain
+from legged_gym.utils.config import ConfigError
+
+
+def build_model(asset_file: str, terrain: Terrain, dt: float) -> mujoco.MjModel:
+    """Compile the robot MJCF with the ground and a contact pair per collision geom."""
+    try:
+        spec = mujoco.MjSpec.from_file(str(asset_file))
+    except Exception as err:  # mujoco raises bare ValueError/Exception on parse errors
+        raise ConfigError(f"Cannot load robot MJCF '{asset_file}': {err}. Fix the file or set asset.file.") from None
+    spec.option.timestep = dt
+    floor = terrain.add_to_spec(spec)
+    for geom in spec.geoms:
+        if geom.name.endswith("_collision"):
+            spec.add_pair(geomname1=floor, geomname2=geom.name, condim=3,
+                          friction=[terrain.cfg.friction, terrain.cfg.friction, 0.005, 1e-4, 1e-4])
+    try:
+        model = spec.compile()
+    except Exception as err:
+        raise ConfigError(f"Robot MJCF '{asset_file}' does not compile: {err}.") from None
+    return model
+
+
+def inertia_with_point_mass(mass, com, inertia, iquat, dm, offset):
+    """Body inertials after adding point masses `dm` at body-frame `offset`, all (n, ...).
+
+    Returns new (mass, com, principal inertia, iquat): the inertia tensor about
+    the new centre of mass (parallel-axis theorem) and its principal axes.
+    """
+    total = mass + dm
+    new_com = (mass[:, None] * com + dm[:, None] * offset) / total[:, None]
+    rot = _quats_to_mats(iquat)
+    tensor = rot @ (inertia[:, :, None] * np.swapaxes(rot, 1, 2))
+
+    def shift(m, d):
+        return m[:, None, None] * ((d * d).sum(1)[:, None, None] * np.eye(3) - d[:, :, None] * d[:, None, :])
+
+    tensor = tensor + shift(mass, com - new_com) + shift(dm, offset - new_com)
+    principal, axes = np.linalg.eigh(tensor)
+    axes[:, :, 2] *= np.sign(np.linalg.det(axes))[:, None]  # a proper rotation
+    return total, new_com, np.maximum(principal, 1e-6), _mats_to_quats(axes)
+
+
+def _quats_to_mats(q):
+    """Unit quaternions (n, 4), w first, to rotation matrices (n, 3, 3)."""
+    w, x, y, z = q.T
+    return np.stack([
+        1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),
+        2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
+        2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y),
+    ], 1).reshape(-1, 3, 3)
+
+
+def _mats_to_quats(mats):
+    """Rotation matrices (n, 3, 3) to unit quaternions (n, 4), w first, vectorized."""
+    m = mats
+    w = np.sqrt(np.maximum(0.0, 1 + m[:, 0, 0] + m[:, 1, 1] + m[:, 2, 2])) / 2
+    x = np.sqrt(np.maximum(0.0, 1 + m[:, 0, 0] - m[:, 1, 1] - m[:, 2, 2])) / 2
+    y = np.sqrt(np.maximum(0.0, 1 - m[:, 0, 0] + m[:, 1, 1] - m[:, 2, 2])) / 2
+    z = np.sqrt(np.maximum(0.0, 1 - m[:, 0, 0] - m[:, 1, 1] + m[:, 2, 2])) / 2
+    x = np.copysign(x, m[:, 2, 1] - m[:, 1, 2])
+    y = np.copysign(y, m[:, 0, 2] - m[:, 2, 0])
+    z = np.copysign(z, m[:, 1, 0] - m[:, 0, 1])
+    q = np.stack([w, x, y, z], 1)
+    return q / np.linalg.norm(q, axis=1, keepdims=True)
+
+
+class BatchSim:
+    def __init__(self, model: mujoco.MjModel, num_envs: int, threads: int, joint_names: list[str]):
+        self.model = model
+        self.num_envs = num_envs
+        self.batch = mj_batch.Batch(model, num_envs, threads)
+        self.qpos = self.batch.bind("qpos")
+        self.qvel = self.batch.bind("qvel")
+        self.ctrl = self.batch.bind("ctrl")
+        self.sensordata = self.batch.bind("sensordata")
+        self.qpos_adr = np.array([model.joint(n).qposadr[0] for n in joint_names])
+        self.dof_adr = np.array([model.joint(n).dofadr[0] for n in joint_names])
+        motor_joints = model.actuator_trnid[:, 0]
+        if not np.array_equal(motor_joints, [model.joint(n).id for n in joint_names]):
+            raise ConfigError("The MJCF's motors must drive the joints in the task's joint order.")
+        self.torque_bound = model.actuator_ctrlrange[:, 1].copy()
+        acc = model.sensor("imu_acc")
+        self.acc_slice = slice(acc.adr[0], acc.adr[0] + 3)
+        self._warnings = self.batch.warning[:, :, 1]
+
+    @property
+    def threads(self) -> int:
+        return self.batch.nthread
+
+    def randomize(self, base_body: str, added_mass, com_offset, link_bodies: list[str], link_dm, friction) -> None:
+        """Per-simulation dynamics: base payload (mass at a CoM offset), link masses, ground friction."""
+        m = self.model
+        base = m.body(base_body).id
+        mass, ipos = self.batch.expand("body_mass"), self.batch.expand("body_ipos")
+        inertia, iquat = self.batch.expand("body_inertia"), self.batch.expand("body_iquat")
+        n = self.num_envs
+        total, com, principal, quat = inertia_with_point_mass(
+            np.full(n, m.body_mass[base]), np.tile(m.body_ipos[base], (n, 1)),
+            np.tile(m.body_inertia[base], (n, 1)), np.tile(m.body_iquat[base], (n, 1)), added_mass, com_offset)
+        mass[:, base], ipos[:, base], inertia[:, base], iquat[:, base] = total, com, principal, quat
+        links = [m.body(b).id for b in link_bodies]
+        scale = (m.body_mass[links] + link_dm) / m.body_mass[links]
+        mass[:, links] = m.body_mass[links] * scale
+        inertia[:, links] = m.body_inertia[links] * scale[:, :, None]
+        pair_friction = self.batch.expand("pair_friction")
+        pair_friction[:, :, 0:2] = friction[:, None, None]
+        self.batch.set_const()
+
+    def reset(self, ids: np.ndarray, qpos: np.ndarray, qvel: np.ndarray) -> None:
+        """Reset simulations `ids` to the given state (and clear their warnings)."""
+        self.batch.reset(ids, stage=mujoco.mjtStage.mjSTAGE_NONE)
+        self.qpos[ids] = qpos
+        self.qvel[ids] = qvel
+        self.batch.forward(ids)
+
+    def step(self) -> np.ndarray:
+        """One physics substep of every simulation; returns a mask of those that diverged.
+
+        A simulation diverged if MuJoCo raised in it or warned (it then resets
+        itself to the model's defaults, which the caller must replace).
+        """
+        failed = np.zeros(self.num_envs, dtype=bool)
+        try:
+            self.batch.step()
+        except mj_batch.SimulationError as err:
+            failed[err.ids] = True
+        return failed | (self._warnings > 0).any(axis=1)

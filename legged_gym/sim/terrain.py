@@ -1,0 +1,122 @@
+"""Ground for the robots: a plane, or a heightfield of sloped tiles.
+
+The heightfield follows the release's mix (no curriculum): a grid of square
+tiles, each a pyramid slope (up or down) with a flat top where the robots
+spawn; `smooth_slope_fraction` of the tiles are smooth, the rest carry uniform
+roughness of up to `roughness` metres peak to peak. All simulations share the
+one terrain (every batch simulation holds one robot), spread over it by their
+spawn origins. Heights under the robots come from a bilinear lookup of the same
+samples MuJoCo collides with.
+"""
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+import torch
+
+from legged_gym.utils.config import ConfigError
+
+
+@dataclass
+class TerrainCfg:
+    mesh_type: str = "heightfield"  # "plane" or "heightfield"
+    tile_size: float = 8.0  # [m]
+    num_rows: int = 8  # tiles along x
+    num_cols: int = 8  # tiles along y
+    border_size: float = 4.0  # [m] flat margin around the tiles
+    horizontal_scale: float = 0.1  # [m] heightfield sample spacing
+    roughness: float = 0.12  # [m] peak-to-peak height noise on rough tiles
+    roughness_cell: float = 0.2  # [m] spacing of the noise before interpolation
+    max_slope: float = 0.3  # rise over run of the steepest tile
+    platform_size: float = 2.0  # [m] flat square at each tile's centre
+    smooth_slope_fraction: float = 0.2  # release: 20% smooth, 80% rough slopes
+    spawn_spread: float = 0.8  # [m] spawn offset from a tile centre, each axis
+    friction: float = 1.0  # nominal; randomization overrides it per simulation
+
+
+def bilinear(grid: torch.Tensor, x: torch.Tensor, y: torch.Tensor, spacing: float) -> torch.Tensor:
+    """Bilinear sample of `grid[iy, ix]` (spacing metres apart) at world (x, y); clamps at the edges."""
+    fx = (x / spacing).clamp(0, grid.shape[1] - 1.001)
+    fy = (y / spacing).clamp(0, grid.shape[0] - 1.001)
+    ix, iy = fx.long(), fy.long()
+    tx, ty = fx - ix, fy - iy
+    h00, h01 = grid[iy, ix], grid[iy, ix + 1]
+    h10, h11 = grid[iy + 1, ix], grid[iy + 1, ix + 1]
+    return (h00 * (1 - tx) + h01 * tx) * (1 - ty) + (h10 * (1 - tx) + h11 * tx) * ty
+
+
+class Terrain:
+    def __init__(self, cfg: TerrainCfg, rng: np.random.Generator):
+        if cfg.mesh_type not in ("plane", "heightfield"):
+            raise ConfigError(f"terrain.mesh_type must be 'plane' or 'heightfield', got '{cfg.mesh_type}'.")
+        self.cfg = cfg
+        if cfg.mesh_type == "plane":
+            self.heights = torch.zeros(2, 2)
+            self.spacing = 1.0
+            self.tile_centres = np.zeros((1, 2))
+        else:
+            self.spacing = cfg.horizontal_scale
+            self.heights, self.tile_centres = self._generate(rng)
+
+    def _generate(self, rng: np.random.Generator):
+        cfg = self.cfg
+        tile = int(round(cfg.tile_size / cfg.horizontal_scale))
+        border = int(round(cfg.border_size / cfg.horizontal_scale))
+        heights = np.zeros((cfg.num_cols * tile + 2 * border + 1, cfg.num_rows * tile + 2 * border + 1))
+        centres = []
+        for row in range(cfg.num_rows):
+            for col in range(cfg.num_cols):
+                patch = self._slope_tile(tile, rng)
+                if rng.random() >= cfg.smooth_slope_fraction:
+                    patch = patch + self._roughness(tile, rng)
+                x0, y0 = border + row * tile, border + col * tile
+                heights[y0:y0 + tile, x0:x0 + tile] = patch
+                centres.append(((x0 + tile / 2) * self.spacing, (y0 + tile / 2) * self.spacing))
+        return torch.from_numpy(heights).float(), np.array(centres)
+
+    def _slope_tile(self, tile: int, rng: np.random.Generator) -> np.ndarray:
+        """A pyramid rising (or falling) at a random slope to a flat centre platform."""
+        cfg = self.cfg
+        slope = rng.uniform(0.0, cfg.max_slope) * rng.choice([-1.0, 1.0])
+        coords = (np.arange(tile) + 0.5) * cfg.horizontal_scale - cfg.tile_size / 2
+        to_edge = cfg.tile_size / 2 - np.maximum(np.abs(coords)[None, :], np.abs(coords)[:, None])
+        return slope * np.minimum(to_edge, (cfg.tile_size - cfg.platform_size) / 2)
+
+    def _roughness(self, tile: int, rng: np.random.Generator) -> np.ndarray:
+        """Uniform noise on a coarse grid, interpolated to the heightfield spacing."""
+        cfg = self.cfg
+        coarse = max(int(round(cfg.tile_size / cfg.roughness_cell)), 1) + 1
+        noise = torch.from_numpy(rng.uniform(-cfg.roughness / 2, cfg.roughness / 2, (coarse, coarse)))
+        pts = torch.arange(tile, dtype=torch.float64) * cfg.horizontal_scale
+        y, x = torch.meshgrid(pts, pts, indexing="ij")
+        return bilinear(noise, x, y, cfg.roughness_cell).numpy()
+
+    def add_to_spec(self, spec: mujoco.MjSpec) -> str:
+        """Add the ground geom to a model spec; returns its name."""
+        name = "floor"
+        if self.cfg.mesh_type == "plane":
+            spec.worldbody.add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 0.05],
+                                    contype=0, conaffinity=0, rgba=[0.45, 0.5, 0.55, 1])
+            return name
+        ny, nx = self.heights.shape
+        lo, hi = float(self.heights.min()), float(self.heights.max())
+        span = max(hi - lo, 1e-3)
+        half_x, half_y = (nx - 1) * self.spacing / 2, (ny - 1) * self.spacing / 2
+        normalized = ((self.heights.numpy() - lo) / span).astype(np.float32)
+        spec.add_hfield(name="terrain", size=[half_x, half_y, span, 0.5], nrow=ny, ncol=nx,
+                        userdata=normalized.ravel().tolist())
+        spec.worldbody.add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_HFIELD, hfieldname="terrain",
+                                pos=[half_x, half_y, lo], contype=0, conaffinity=0, rgba=[0.45, 0.5, 0.55, 1])
+        return name
+
+    def height_at(self, x: torch.Tensor, y: torch.Tensor) -> torch.Tensor:
+        if self.cfg.mesh_type == "plane":
+            return torch.zeros_like(x)
+        return bilinear(self.heights, x, y, self.spacing)
+
+    def spawn_origins(self, num_envs: int, rng: np.random.Generator) -> np.ndarray:
+        """(num_envs, 2) spawn points: a random tile centre each, jittered within its platform."""
+        tiles = rng.integers(0, len(self.tile_centres), num_envs)
+        jitter = rng.uniform(-self.cfg.spawn_spread, self.cfg.spawn_spread, (num_envs, 2))
+        return self.tile_centres[tiles] + (jitter if self.cfg.mesh_type == "heightfield" else 0.0)

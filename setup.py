@@ -1,0 +1,19 @@
+from setuptools import find_packages, setup
+
+setup(
+    name="legged_gym_sata",
+    version="0.1.0",
+    description="SATA torque-based legged locomotion (Unitree Go2) on batched MuJoCo, trained with rsl-rl",
+    packages=find_packages(include=["legged_gym", "legged_gym.*"]),
+    python_requires=">=3.10",
+    install_requires=[
+        "torch>=2.5,<=2.13.0",  # 2.13.0 is the local CPU build; an open range pulls a multi-GB CUDA build
+        "mujoco==4.0.1",
+        "rsl-rl-lib==5.5.1",
+        "numpy",
+        "tensorboard",
+        "pyyaml",
+        "tensordict",
+    ],
+    extras_require={"test": ["pytest"]},
+)

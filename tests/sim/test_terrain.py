@@ -1,0 +1,54 @@
+import numpy as np
+import pytest
+import torch
+
+from legged_gym.sim.batch_sim import BatchSim, build_model
+from legged_gym.sim.terrain import Terrain, TerrainCfg
+from legged_gym import LEGGED_GYM_ROOT_DIR
+
+MJCF = f"{LEGGED_GYM_ROOT_DIR}/resources/robots/go2/go2.xml"
+SMALL = dict(num_rows=3, num_cols=3, border_size=1.0)
+
+
+def test_rough_tiles_stay_within_roughness_and_slope():
+    cfg = TerrainCfg(smooth_slope_fraction=0.0, max_slope=0.0, **SMALL)
+    terrain = Terrain(cfg, np.random.default_rng(0))
+    assert terrain.heights.max() - terrain.heights.min() <= 0.12 + 1e-6
+    assert terrain.heights.std() > 0.01
+
+
+def test_smooth_fraction_mixes_smooth_and_rough_tiles():
+    cfg = TerrainCfg(num_rows=10, num_cols=10, border_size=0.0, max_slope=0.0, smooth_slope_fraction=0.2)
+    terrain = Terrain(cfg, np.random.default_rng(1))
+    tiles = terrain.heights[:-1, :-1].reshape(10, 80, 10, 80).permute(0, 2, 1, 3).reshape(100, -1)
+    smooth = (tiles.std(1) < 1e-6).float().mean()
+    assert 0.1 <= smooth <= 0.3
+
+
+def test_height_lookup_matches_mujoco_heightfield():
+    terrain = Terrain(TerrainCfg(**SMALL), np.random.default_rng(2))
+    model = build_model(MJCF, terrain, 0.005)
+    sim = BatchSim(model, 1, 1, [model.joint(j).name for j in model.actuator_trnid[:, 0]])
+    sim.qpos[0, 2] = 10.0  # robot out of the way
+    rng = np.random.default_rng(3)
+    xy = rng.uniform(1.5, 24.0, (50, 2))
+    pnt = np.concatenate([xy, np.full((50, 1), 5.0)], 1)
+    dist, _ = sim.batch.ray(pnt, np.array([0.0, 0.0, -1.0]), bodyexclude=model.body("base").id)
+    mujoco_h = 5.0 - dist[0]
+    ours = terrain.height_at(torch.from_numpy(xy[:, 0]).float(), torch.from_numpy(xy[:, 1]).float()).numpy()
+    # MuJoCo splits each cell into two triangles; a bilinear patch differs by a fraction of the cell's relief
+    assert np.abs(mujoco_h - ours).max() < 0.02
+    assert np.corrcoef(mujoco_h, ours)[0, 1] > 0.99
+
+
+def test_spawn_origins_lie_on_tile_platforms():
+    terrain = Terrain(TerrainCfg(**SMALL), np.random.default_rng(0))
+    origins = terrain.spawn_origins(100, np.random.default_rng(0))
+    d = np.abs(origins[:, None, :] - terrain.tile_centres[None]).max(2).min(1)
+    assert (d <= 0.8 + 1e-9).all()
+
+
+def test_unknown_mesh_type_is_a_clear_error():
+    from legged_gym.utils.config import ConfigError
+    with pytest.raises(ConfigError, match="mesh_type"):
+        Terrain(TerrainCfg(mesh_type="trimesh"), np.random.default_rng(0))
