@@ -9,6 +9,7 @@ the fix.
 
 import dataclasses
 import difflib
+import typing
 from typing import Any, Iterable
 
 import yaml
@@ -38,6 +39,11 @@ def _coerce(path: str, value: Any, current: Any) -> Any:
             raise ConfigError(f"'{path}' expects true or false, got {value!r}.")
         return value
     if isinstance(current, (int, float)) and not isinstance(current, bool):
+        if isinstance(value, str):  # YAML 1.1 reads 1e-4 (no dot) as a string
+            try:
+                value = float(value)
+            except ValueError:
+                pass
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise ConfigError(f"'{path}' expects a number, got {value!r}.")
         if isinstance(current, int) and not float(value).is_integer():
@@ -52,6 +58,15 @@ def _coerce(path: str, value: Any, current: Any) -> Any:
     return value
 
 
+def _example_of(node, leaf: str, path: str) -> Any:
+    """A value of an Optional field's type (its current value is None), to convert against."""
+    hint = typing.get_type_hints(type(node)).get(leaf)
+    for kind in typing.get_args(hint) or (hint,):
+        if kind in (float, int, str, bool):
+            return kind()
+    raise ConfigError(f"'{path}' cannot be set from the command line.")
+
+
 def set_field(cfg, path: str, value: Any) -> None:
     """Set `cfg.<path>` (dotted) to `value`, converted to the field's type."""
     *parents, leaf = path.split(".")
@@ -64,6 +79,8 @@ def set_field(cfg, path: str, value: Any) -> None:
     if not dataclasses.is_dataclass(node) or leaf not in _field_names(node):
         raise _unknown(path, leaf, node)
     current = getattr(node, leaf)
+    if current is None and value is not None:
+        current = _example_of(node, leaf, path)
     if dataclasses.is_dataclass(current):
         if not isinstance(value, dict):
             raise ConfigError(f"'{path}' is a section; set one of its fields, e.g. '{path}.{_field_names(current)[0]}=...'.")

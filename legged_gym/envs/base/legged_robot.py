@@ -65,6 +65,7 @@ class LeggedRobot:
         self._init_buffers(model)
         self._prepare_reward_functions()
         self.reset_idx(torch.arange(self.num_envs))
+        self._refresh_state()
         self.compute_observations()
 
     # ----- robot-specific hooks -------------------------------------------------------------

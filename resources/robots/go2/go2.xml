@@ -16,7 +16,10 @@
     <default class="go2">
       <!-- armature: reflected rotor inertia, as in common Go2 MJCF models; it also keeps the light calves
            stable at dt = 0.005. Damping is kept small: the torque-based actuator model provides damping. -->
-      <joint type="hinge" axis="0 1 0" armature="0.01" damping="0.01" frictionloss="0"/>
+      <!-- stiff joint limits, close to a hard stop: MuJoCo's default soft limits let a joint sink ~0.1 rad
+           into its limit under 9 N m, which trips the task's 0.05 rad limit termination constantly -->
+      <joint type="hinge" axis="0 1 0" armature="0.01" damping="0.01" frictionloss="0"
+             solreflimit="0.01 1" solimplimit="0.95 0.99 0.001"/>
       <motor gear="1" ctrlrange="-23.7 23.7"/>
       <geom contype="0" conaffinity="0" mass="0"/>
       <default class="hip">
