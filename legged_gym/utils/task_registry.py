@@ -38,6 +38,12 @@ class TaskRegistry:
         apply_overrides(cfg, overrides)
         return cfg
 
+    def get_train_cfg(self, name: str):
+        spec = self.spec(name)
+        if spec.train_cfg is None:
+            raise ConfigError(f"Task '{name}' has no training config registered.")
+        return spec.train_cfg()
+
     def make_env(self, name: str, env_cfg=None, overrides=(), device: str = "cpu"):
         """Build task `name` from its registered config (or `env_cfg`), with `key=value` overrides."""
         if env_cfg is None:

@@ -178,6 +178,13 @@ class LeggedRobot:
     def max_episode_length(self) -> int:
         return int(np.ceil(self.cfg.env.episode_length_s * self.growth.f_policy))
 
+    def state_dict(self) -> dict:
+        """Environment state a training checkpoint must restore: the growth step."""
+        return {"growth": self.growth.state_dict()}
+
+    def load_state_dict(self, state: dict) -> None:
+        self.growth.load_state_dict(state["growth"])
+
     # ----- rsl-rl VecEnv ---------------------------------------------------------------------
     def get_observations(self) -> TensorDict:
         return self.obs_dict.to(self.device)

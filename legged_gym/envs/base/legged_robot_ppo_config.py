@@ -1,0 +1,105 @@
+"""Training configuration: PPO with the paper's hyperparameters (legged_gym's), and the estimator.
+
+`to_rsl_rl` turns it into the dict rsl-rl-lib's OnPolicyRunner reads; the
+custom pieces plug in through `class_name` strings, rsl-rl itself is unmodified.
+"""
+
+from dataclasses import dataclass, field
+from typing import Optional
+
+
+@dataclass
+class PolicyCfg:
+    actor_hidden_dims: tuple[int, ...] = (512, 256, 128)
+    critic_hidden_dims: tuple[int, ...] = (512, 256, 128)
+    activation: str = "elu"
+    init_noise_std: float = 1.0
+    std_range: tuple[float, float] = (1e-6, 1e6)  # rsl-rl clamps the action std to this range
+    obs_normalization: bool = False
+
+
+@dataclass
+class EstimatorCfg:
+    hidden_dims: tuple[int, ...] = (256, 128)  # the paper does not give the estimator's size
+    learning_rate: float = 1e-3
+    num_epochs: int = 1
+    num_mini_batches: int = 4
+    # what the actor sees as v while training: the simulator's (paper) or the estimate (variant);
+    # deployment (play, export, evaluation) always uses the estimate
+    train_velocity_source: str = "simulator"
+
+
+@dataclass
+class AlgorithmCfg:
+    num_learning_epochs: int = 5
+    num_mini_batches: int = 4
+    clip_param: float = 0.2
+    entropy_coef: float = 0.01
+    value_loss_coef: float = 1.0
+    use_clipped_value_loss: bool = True
+    learning_rate: float = 1e-3
+    schedule: str = "adaptive"
+    desired_kl: float = 0.01
+    gamma: float = 0.99
+    lam: float = 0.95
+    max_grad_norm: float = 1.0
+    use_mixed_precision: bool = True  # bf16 autocast in the update; measured faster on AMX CPUs
+
+
+@dataclass
+class RunnerCfg:
+    num_steps_per_env: int = 24
+    max_iterations: int = 3000
+    save_interval: int = 50
+    experiment_name: str = ""  # empty: the task name
+    run_name: str = ""
+    torch_compile_mode: Optional[str] = None  # e.g. "default"
+    logger: str = "tensorboard"
+
+
+@dataclass
+class LeggedRobotPPOCfg:
+    runner: RunnerCfg = field(default_factory=RunnerCfg)
+    algorithm: AlgorithmCfg = field(default_factory=AlgorithmCfg)
+    policy: PolicyCfg = field(default_factory=PolicyCfg)
+    estimator: EstimatorCfg = field(default_factory=EstimatorCfg)
+    seed: int = 1
+
+    def to_rsl_rl(self, velocity_scale: float, velocity_source: Optional[str] = None) -> dict:
+        """The OnPolicyRunner dict; `velocity_source` overrides the training one (deployment: "estimate")."""
+        p, e, a, r = self.policy, self.estimator, self.algorithm, self.runner
+        return {
+            "num_steps_per_env": r.num_steps_per_env,
+            "save_interval": r.save_interval,
+            "run_name": r.run_name,
+            "logger": r.logger,
+            "torch_compile_mode": r.torch_compile_mode,
+            "obs_groups": {"actor": ["policy"], "critic": ["critic"]},
+            "algorithm": {
+                "class_name": "legged_gym.learning.ppo:EstimatorPPO",
+                **vars(a),
+                "estimator_learning_rate": e.learning_rate,
+                "estimator_num_epochs": e.num_epochs,
+                "estimator_num_mini_batches": e.num_mini_batches,
+            },
+            "actor": {
+                "class_name": "legged_gym.learning.actor:EstimatorActor",
+                "hidden_dims": list(p.actor_hidden_dims),
+                "activation": p.activation,
+                "obs_normalization": p.obs_normalization,
+                "estimator_hidden_dims": list(e.hidden_dims),
+                "velocity_source": velocity_source or e.train_velocity_source,
+                "velocity_scale": velocity_scale,
+                "distribution_cfg": {
+                    "class_name": "rsl_rl.modules:GaussianDistribution",
+                    "init_std": p.init_noise_std,
+                    "std_range": list(p.std_range),
+                },
+            },
+            "critic": {
+                "class_name": "rsl_rl.models:MLPModel",
+                "hidden_dims": list(p.critic_hidden_dims),
+                "activation": p.activation,
+                "obs_normalization": p.obs_normalization,
+            },
+        }

@@ -1,0 +1,79 @@
+"""PPO that also fits the actor's velocity estimator and checkpoints the environment's growth step.
+
+Each update first regresses the estimator (its own Adam, MSE to the
+simulator's velocity) on the rollout just collected, then runs rsl-rl's PPO
+update unchanged. The checkpoint gains the estimator optimizer and the
+environment's state (the growth step), so a resumed run continues the same
+G(t) curve.
+"""
+
+from itertools import chain
+
+import torch
+from rsl_rl.algorithms import PPO
+from rsl_rl.utils import resolve_optimizer
+
+
+class EstimatorPPO(PPO):
+    def __init__(self, actor, critic, storage, estimator_learning_rate: float = 1e-3,
+                 estimator_num_epochs: int = 1, estimator_num_mini_batches: int = 4,
+                 estimator_target_group: str = "estimator_target", **kwargs):
+        super().__init__(actor, critic, storage, **kwargs)
+        self.env = None  # set by construct_algorithm: its state goes into checkpoints
+        estimator = self._raw_actor.estimator
+        skip = {id(p) for p in estimator.parameters()}
+        ppo_params = [p for p in chain(self._raw_actor.parameters(), self._raw_critic.parameters()) if id(p) not in skip]
+        self.optimizer = resolve_optimizer(kwargs.get("optimizer", "adam"))(ppo_params, lr=self.learning_rate)
+        self.estimator_optimizer = torch.optim.Adam(estimator.parameters(), lr=estimator_learning_rate)
+        self.estimator_num_epochs = estimator_num_epochs
+        self.estimator_num_mini_batches = estimator_num_mini_batches
+        self.estimator_target_group = estimator_target_group
+
+    @staticmethod
+    def construct_algorithm(obs, env, cfg, device):
+        alg = PPO.construct_algorithm(obs, env, cfg, device)
+        alg.env = env
+        return alg
+
+    def update(self) -> dict:
+        estimator_losses = self._update_estimator()
+        losses = super().update()
+        losses.update(estimator_losses)
+        return losses
+
+    def _update_estimator(self) -> dict:
+        actor = self._raw_actor
+        obs = self.storage.observations.flatten(0, 1)
+        history, target = obs[actor.history_group], obs[self.estimator_target_group]
+        n = history.shape[0]
+        size = max(n // self.estimator_num_mini_batches, 1)
+        total, batches = 0.0, 0
+        for _ in range(self.estimator_num_epochs):
+            for idx in torch.randperm(n, device=history.device).split(size):
+                with torch.autocast(torch.device(self.device).type, torch.bfloat16, enabled=self.use_mixed_precision):
+                    prediction = actor.estimate_velocity(history[idx])
+                loss = (prediction.float() - target[idx]).square().mean()
+                self.estimator_optimizer.zero_grad()
+                loss.backward()
+                torch.nn.utils.clip_grad_norm_(actor.estimator.parameters(), self.max_grad_norm)
+                self.estimator_optimizer.step()
+                total, batches = total + loss.item(), batches + 1
+        with torch.no_grad():
+            error = (actor.estimate_velocity(history) - target).norm(dim=-1).mean().item()
+        return {"estimator": total / batches, "estimator_velocity_error_mps": error}
+
+    def save(self) -> dict:
+        saved = super().save()
+        saved["estimator_optimizer_state_dict"] = self.estimator_optimizer.state_dict()
+        if self.env is not None:
+            saved["env_state"] = self.env.state_dict()
+        return saved
+
+    def load(self, loaded_dict: dict, load_cfg: dict | None, strict: bool) -> bool:
+        resumed = super().load(loaded_dict, load_cfg, strict)
+        if load_cfg is None or load_cfg.get("optimizer", True):
+            if "estimator_optimizer_state_dict" in loaded_dict:
+                self.estimator_optimizer.load_state_dict(loaded_dict["estimator_optimizer_state_dict"])
+        if self.env is not None and "env_state" in loaded_dict and (load_cfg is None or load_cfg.get("iteration", True)):
+            self.env.load_state_dict(loaded_dict["env_state"])
+        return resumed

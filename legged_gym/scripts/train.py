@@ -1,0 +1,91 @@
+"""Train a task with rsl-rl's OnPolicyRunner (unmodified).
+
+    python legged_gym/scripts/train.py --task=go2_sata [--num_envs N] [--max_iterations N] [--resume]
+
+A run goes to logs/<experiment>/<date_time>_<run_name>/: checkpoints model_<it>.pt
+(with the estimator, its optimizer and the growth step), the resolved configs
+env.yaml and train.yaml, and TensorBoard events (`tensorboard --logdir logs`).
+`--resume` loads the latest run's last checkpoint (or --load_run/--checkpoint)
+into a new run folder and continues the iteration count and the G(t) curve.
+Ctrl-C saves a checkpoint of the current iteration before exiting.
+"""
+
+import sys
+from pathlib import Path
+
+import torch
+from rsl_rl.runners import OnPolicyRunner
+
+from legged_gym import LEGGED_GYM_ROOT_DIR
+from legged_gym.envs import task_registry
+from legged_gym.utils import cli
+from legged_gym.utils.config import ConfigError, dump_yaml
+from legged_gym.utils.runs import find_checkpoint, new_run_dir, resolve_device
+
+LOG_ROOT = Path(LEGGED_GYM_ROOT_DIR) / "logs"
+
+
+def parse_args(argv=None):
+    p = cli.parser(__doc__.split("\n")[0])
+    p.add_argument("--max_iterations", type=int, help="learning iterations to run (default: the task's)")
+    p.add_argument("--resume", action="store_true", help="continue from a checkpoint")
+    p.add_argument("--log_root", default=str(LOG_ROOT), help="folder of the experiments (default: logs/ here)")
+    return p.parse_args(argv)
+
+
+def load_checkpoint(runner: OnPolicyRunner, path: Path) -> None:
+    try:
+        runner.load(str(path), map_location=runner.device)
+    except RuntimeError as err:
+        if "size mismatch" in str(err) or "Missing key" in str(err) or "Unexpected key" in str(err):
+            raise ConfigError(f"Checkpoint {path} does not fit this task's networks (trained on another task or "
+                              f"observation layout). Pick a run of this task with --load_run.") from None
+        raise
+    except (EOFError, OSError, KeyError) as err:
+        raise ConfigError(f"Cannot read checkpoint {path} ({err}). Pick another with --checkpoint.") from None
+
+
+def setup(args):
+    """Configs, env, run folder and runner; raises ConfigError on user mistakes."""
+    env_cfg = task_registry.get_env_cfg(args.task)
+    train_cfg = task_registry.get_train_cfg(args.task)
+    cli.apply_args(args, env_cfg, train_cfg)
+    if args.max_iterations is not None:
+        train_cfg.runner.max_iterations = args.max_iterations
+    device = resolve_device(args.rl_device)
+    experiment = train_cfg.runner.experiment_name
+    resume_from = find_checkpoint(args.log_root, experiment, args.load_run, args.checkpoint) if args.resume else None
+    torch.manual_seed(train_cfg.seed)
+    env = task_registry.make_env(args.task, env_cfg, device=device)
+    log_dir = new_run_dir(args.log_root, experiment, train_cfg.runner.run_name)
+    dump_yaml(env_cfg, log_dir / "env.yaml")
+    dump_yaml(train_cfg, log_dir / "train.yaml")
+    runner = OnPolicyRunner(env, train_cfg.to_rsl_rl(env_cfg.obs_scales.lin_vel), str(log_dir), device)
+    if resume_from is not None:
+        load_checkpoint(runner, resume_from)
+        print(f"Resumed from {resume_from} at iteration {runner.current_learning_iteration}, G = {env.G:.4f}")
+    return runner, train_cfg, log_dir
+
+
+def main(argv=None) -> int:
+    args = parse_args(argv)
+    try:
+        runner, train_cfg, log_dir = setup(args)
+    except ConfigError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    try:
+        runner.learn(train_cfg.runner.max_iterations, init_at_random_ep_len=True)
+    except KeyboardInterrupt:
+        path = log_dir / f"model_{runner.current_learning_iteration}.pt"
+        runner.save(str(path))
+        if runner.logger.writer is not None:
+            runner.logger.writer.flush()
+        print(f"\nInterrupted: saved {path}. Continue with --resume --load_run {log_dir.name}", file=sys.stderr)
+        return 130
+    print(f"Run saved in {log_dir}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,42 @@
+"""The legged_gym command line shared by train.py (and the scripts built on it)."""
+
+import argparse
+
+from legged_gym.utils.config import apply_overrides
+from legged_gym.utils.task_registry import task_registry
+
+
+def parser(description: str) -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(description=description)
+    p.add_argument("--task", default="go2_sata", help=f"one of: {', '.join(task_registry.names)}")
+    p.add_argument("--num_envs", type=int, help="number of simulated robots")
+    p.add_argument("--seed", type=int, help="seed of the env and of the networks")
+    p.add_argument("--headless", action="store_true", help="accepted for legged_gym compatibility; nothing opens a window")
+    p.add_argument("--sim_threads", type=int, help="mujoco.batch threads (0: all cores)")
+    p.add_argument("--rl_device", default="cpu", help="cpu, cuda or cuda:N for the learner")
+    p.add_argument("--experiment_name", help="logs/<experiment_name>/... (default: the task name)")
+    p.add_argument("--run_name", help="suffix of the run folder")
+    p.add_argument("--load_run", help="run folder to load (default: the latest with checkpoints)")
+    p.add_argument("--checkpoint", type=int, default=-1, help="iteration to load (default: the last)")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a config field; env fields as 'section.field=v', training fields as 'train.section.field=v'")
+    return p
+
+
+def apply_args(args, env_cfg, train_cfg) -> None:
+    """Fold the common flags and the --set overrides into the two configs."""
+    if args.num_envs is not None:
+        env_cfg.env.num_envs = args.num_envs
+    if args.seed is not None:
+        env_cfg.env.seed = train_cfg.seed = args.seed
+    if args.sim_threads is not None:
+        env_cfg.sim.threads = args.sim_threads
+    if args.experiment_name:
+        train_cfg.runner.experiment_name = args.experiment_name
+    if args.run_name:
+        train_cfg.runner.run_name = args.run_name
+    if not train_cfg.runner.experiment_name:
+        train_cfg.runner.experiment_name = env_cfg.name
+    train_sets = [s[len("train."):] for s in args.set if s.startswith("train.")]
+    apply_overrides(env_cfg, [s for s in args.set if not s.startswith("train.")])
+    apply_overrides(train_cfg, train_sets)

@@ -1,0 +1,73 @@
+"""Run directories, checkpoint lookup and device checks, with errors that name the fix."""
+
+import re
+from datetime import datetime
+from pathlib import Path
+from typing import Optional
+
+import torch
+
+from legged_gym.utils.config import ConfigError
+
+_MODEL = re.compile(r"model_(\d+)\.pt$")
+
+
+def new_run_dir(root: Path, experiment: str, run_name: str) -> Path:
+    """A fresh logs/<experiment>/<date_time>[_<run_name>] folder (numbered if that second is taken)."""
+    stamp = datetime.now().strftime("%Y-%m-%d_%H-%M-%S")
+    name = f"{stamp}_{run_name}" if run_name else stamp
+    path, n = Path(root) / experiment / name, 1
+    while path.exists():
+        path, n = Path(root) / experiment / f"{name}-{n}", n + 1
+    path.mkdir(parents=True)
+    return path
+
+
+def checkpoints(run: Path) -> dict[int, Path]:
+    """Checkpoints of a run by iteration."""
+    found = {}
+    for path in Path(run).glob("model_*.pt"):
+        match = _MODEL.search(path.name)
+        if match:
+            found[int(match.group(1))] = path
+    return found
+
+
+def find_checkpoint(root: Path, experiment: str, load_run: Optional[str] = None, checkpoint: int = -1) -> Path:
+    """The checkpoint to load: the latest run with checkpoints (or `load_run`), its last (or `checkpoint`)."""
+    exp_dir = Path(root) / experiment
+    runs = sorted(p for p in exp_dir.glob("*") if p.is_dir()) if exp_dir.is_dir() else []
+    if load_run not in (None, "", "-1"):
+        run = Path(load_run) if Path(load_run).is_dir() else exp_dir / load_run
+        if not run.is_dir():
+            names = ", ".join(p.name for p in runs[-5:]) or "none"
+            raise ConfigError(f"Run '{load_run}' not found in {exp_dir}. Recent runs: {names}.")
+    else:
+        with_models = [p for p in runs if checkpoints(p)]
+        if not with_models:
+            raise ConfigError(f"No run with checkpoints in {exp_dir}. Train first: "
+                              f"python legged_gym/scripts/train.py --task={experiment}")
+        run = with_models[-1]
+    found = checkpoints(run)
+    if not found:
+        raise ConfigError(f"Run {run} has no model_*.pt checkpoint. Pick another with --load_run.")
+    if checkpoint in (None, -1):
+        return found[max(found)]
+    if checkpoint not in found:
+        raise ConfigError(f"Checkpoint model_{checkpoint}.pt not in {run}. Available: "
+                          f"{', '.join(str(i) for i in sorted(found))}.")
+    return found[checkpoint]
+
+
+def resolve_device(name: str) -> str:
+    """Validate an rl device string (cpu, cuda, cuda:N) against this machine."""
+    if name == "cpu":
+        return name
+    if not re.fullmatch(r"cuda(:\d+)?", name):
+        raise ConfigError(f"Unknown device '{name}'. Use cpu, cuda or cuda:N.")
+    if not torch.cuda.is_available():
+        raise ConfigError(f"--rl_device {name} requested but this machine has no CUDA device. Use --rl_device cpu.")
+    index = int(name.split(":")[1]) if ":" in name else 0
+    if index >= torch.cuda.device_count():
+        raise ConfigError(f"No CUDA device {index}; this machine has {torch.cuda.device_count()}.")
+    return name

@@ -1,0 +1,95 @@
+"""train.py end to end on a tiny run: artefacts, TensorBoard tags, resume, bad input, Ctrl-C."""
+
+import pytest
+import torch
+from rsl_rl.runners import OnPolicyRunner
+from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+from legged_gym.scripts import train
+
+TINY = ["--num_envs", "16", "--sim_threads", "1", "--set", "terrain.mesh_type=plane", "--set", "train.runner.save_interval=1"]
+
+
+def run(tmp_path, *extra):
+    return train.main(["--task", "go2_sata", "--log_root", str(tmp_path), "--headless", *TINY, *extra])
+
+
+def only_run(tmp_path):
+    (run_dir,) = (tmp_path / "go2_sata").iterdir()
+    return run_dir
+
+
+def test_tiny_run_leaves_checkpoints_configs_and_tensorboard_tags(tmp_path):
+    assert run(tmp_path, "--max_iterations", "2") == 0
+    run_dir = only_run(tmp_path)
+    assert {p.name for p in run_dir.glob("model_*.pt")} == {"model_0.pt", "model_1.pt"}
+    assert (run_dir / "env.yaml").exists() and (run_dir / "train.yaml").exists()
+    events = EventAccumulator(str(run_dir))
+    events.Reload()
+    tags = set(events.Tags()["scalars"])
+    for tag in ["Loss/surrogate", "Loss/estimator", "Loss/estimator_velocity_error_mps", "Growth/G",
+                "Growth/torque_limit", "Growth/policy_frequency", "Episode/rew_tracking_x",
+                "Episode/rew_fatigue", "Perf/collection_time", "Perf/learning_time"]:
+        assert tag in tags, tag
+    saved = torch.load(run_dir / "model_1.pt", weights_only=False)
+    assert "estimator_optimizer_state_dict" in saved and saved["env_state"]["growth"]["step_count"] > 0
+    assert any(k.startswith("estimator.") for k in saved["actor_state_dict"])
+
+
+def test_resume_restores_iteration_estimator_and_growth(tmp_path):
+    assert run(tmp_path, "--max_iterations", "2", "--run_name", "first") == 0
+    first = only_run(tmp_path)
+    saved = torch.load(first / "model_1.pt", weights_only=False)
+    args = train.parse_args(["--task", "go2_sata", "--log_root", str(tmp_path), *TINY, "--resume"])
+    runner, _, log_dir = train.setup(args)
+    assert runner.current_learning_iteration == 1
+    env = runner.env
+    assert env.growth.step_count == saved["env_state"]["growth"]["step_count"]
+    stopped = env.growth.__class__(env.cfg.growth, env.cfg.sim.dt)
+    stopped.load_state_dict(saved["env_state"]["growth"])
+    assert env.G == stopped.G and env.G > 0.128
+    estimator_state = runner.alg.estimator_optimizer.state_dict()["state"]
+    assert estimator_state and torch.equal(estimator_state[0]["exp_avg"],
+                                           saved["estimator_optimizer_state_dict"]["state"][0]["exp_avg"])
+    assert log_dir != first
+
+
+def test_resume_without_runs_is_a_clear_error(tmp_path, capsys):
+    assert run(tmp_path, "--resume") == 2
+    assert "No run with checkpoints" in capsys.readouterr().err
+
+
+def test_missing_load_run_is_a_clear_error(tmp_path, capsys):
+    assert run(tmp_path, "--resume", "--load_run", "nope") == 2
+    assert "Run 'nope' not found" in capsys.readouterr().err
+
+
+def test_checkpoint_of_other_networks_is_a_clear_error(tmp_path, capsys):
+    assert run(tmp_path, "--max_iterations", "1", "--set", "train.policy.actor_hidden_dims=[32, 32, 32]") == 0
+    assert run(tmp_path, "--resume") == 2
+    assert "does not fit this task's networks" in capsys.readouterr().err
+
+
+def test_unknown_task_is_a_clear_error(tmp_path, capsys):
+    assert train.main(["--task", "go2", "--log_root", str(tmp_path)]) == 2
+    assert "Unknown task 'go2'" in capsys.readouterr().err
+
+
+@pytest.mark.skipif(torch.cuda.is_available(), reason="checks the no-CUDA message")
+def test_cuda_without_cuda_is_a_clear_error(tmp_path, capsys):
+    assert run(tmp_path, "--rl_device", "cuda") == 2
+    assert "no CUDA device" in capsys.readouterr().err
+
+
+def test_ctrl_c_keeps_a_checkpoint(tmp_path, monkeypatch):
+    learn = OnPolicyRunner.learn
+
+    def interrupted(self, num_learning_iterations, init_at_random_ep_len=False):
+        learn(self, 1, init_at_random_ep_len)
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(OnPolicyRunner, "learn", interrupted)
+    assert run(tmp_path, "--max_iterations", "5", "--set", "train.runner.save_interval=50") == 130
+    run_dir = only_run(tmp_path)
+    assert (run_dir / "model_0.pt").exists()
+    torch.load(run_dir / "model_0.pt", weights_only=False)
