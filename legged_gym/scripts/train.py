@@ -20,7 +20,7 @@ from legged_gym import LEGGED_GYM_ROOT_DIR
 from legged_gym.envs import task_registry
 from legged_gym.utils import cli
 from legged_gym.utils.config import ConfigError, dump_yaml
-from legged_gym.utils.runs import find_checkpoint, new_run_dir, resolve_device
+from legged_gym.utils.runs import find_checkpoint, load_checkpoint, new_run_dir, resolve_device
 
 LOG_ROOT = Path(LEGGED_GYM_ROOT_DIR) / "logs"
 
@@ -31,18 +31,6 @@ def parse_args(argv=None):
     p.add_argument("--resume", action="store_true", help="continue from a checkpoint")
     p.add_argument("--log_root", default=str(LOG_ROOT), help="folder of the experiments (default: logs/ here)")
     return p.parse_args(argv)
-
-
-def load_checkpoint(runner: OnPolicyRunner, path: Path) -> None:
-    try:
-        runner.load(str(path), map_location=runner.device)
-    except RuntimeError as err:
-        if "size mismatch" in str(err) or "Missing key" in str(err) or "Unexpected key" in str(err):
-            raise ConfigError(f"Checkpoint {path} does not fit this task's networks (trained on another task or "
-                              f"observation layout). Pick a run of this task with --load_run.") from None
-        raise
-    except (EOFError, OSError, KeyError) as err:
-        raise ConfigError(f"Cannot read checkpoint {path} ({err}). Pick another with --checkpoint.") from None
 
 
 def setup(args):

@@ -14,8 +14,8 @@ from legged_gym.sim.terrain import Terrain
 from legged_gym.utils.config import ConfigError
 
 
-def build_model(asset_file: str, terrain: Terrain, dt: float) -> mujoco.MjModel:
-    """Compile the robot MJCF with the ground and a contact pair per collision geom."""
+def build_spec(asset_file: str, terrain: Terrain, dt: float) -> mujoco.MjSpec:
+    """The robot MJCF with the ground and a contact pair per collision geom."""
     try:
         spec = mujoco.MjSpec.from_file(str(asset_file))
     except Exception as err:  # mujoco raises bare ValueError/Exception on parse errors
@@ -26,11 +26,22 @@ def build_model(asset_file: str, terrain: Terrain, dt: float) -> mujoco.MjModel:
         if geom.name.endswith("_collision"):
             spec.add_pair(geomname1=floor, geomname2=geom.name, condim=3,
                           friction=[terrain.cfg.friction, terrain.cfg.friction, 0.005, 1e-4, 1e-4])
+    return spec
+
+
+def motor_joints(spec: mujoco.MjSpec) -> list[str]:
+    """Names of the joints the motors drive, in motor order."""
+    return [actuator.target for actuator in spec.actuators]
+
+
+def compile_spec(spec: mujoco.MjSpec, joint_ranges: dict[str, tuple[float, float]]) -> mujoco.MjModel:
+    """Apply the task's joint ranges and compile."""
+    for name, limits in joint_ranges.items():
+        spec.joint(name).range = list(limits)
     try:
-        model = spec.compile()
+        return spec.compile()
     except Exception as err:
-        raise ConfigError(f"Robot MJCF '{asset_file}' does not compile: {err}.") from None
-    return model
+        raise ConfigError(f"Robot MJCF does not compile: {err}.") from None
 
 
 def inertia_with_point_mass(mass, com, inertia, iquat, dm, offset):

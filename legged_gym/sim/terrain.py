@@ -95,6 +95,9 @@ class Terrain:
     def add_to_spec(self, spec: mujoco.MjSpec) -> str:
         """Add the ground geom to a model spec; returns its name."""
         name = "floor"
+        spec.worldbody.add_light(name="sun", type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL, pos=[0, 0, 5], dir=[0.3, 0.3, -1],
+                                 diffuse=[0.8, 0.8, 0.8], castshadow=False)
+        spec.visual.headlight.ambient = [0.4, 0.4, 0.4]
         if self.cfg.mesh_type == "plane":
             spec.worldbody.add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 0.05],
                                     contype=0, conaffinity=0, rgba=[0.45, 0.5, 0.55, 1])

@@ -1,5 +1,6 @@
 """Run directories, checkpoint lookup and device checks, with errors that name the fix."""
 
+import pickle
 import re
 from datetime import datetime
 from pathlib import Path
@@ -71,3 +72,16 @@ def resolve_device(name: str) -> str:
     if index >= torch.cuda.device_count():
         raise ConfigError(f"No CUDA device {index}; this machine has {torch.cuda.device_count()}.")
     return name
+
+
+def load_checkpoint(runner, path: Path) -> None:
+    """runner.load with one-line errors for a checkpoint of other networks or an unreadable file."""
+    try:
+        runner.load(str(path), map_location=runner.device)
+    except RuntimeError as err:
+        if any(key in str(err) for key in ("size mismatch", "Missing key", "Unexpected key")):
+            raise ConfigError(f"Checkpoint {path} does not fit this task's networks (trained on another task or "
+                              f"observation layout). Pick a run of this task with --load_run.") from None
+        raise
+    except (EOFError, OSError, KeyError, pickle.UnpicklingError) as err:
+        raise ConfigError(f"Cannot read checkpoint {path} ({err}). Pick another with --checkpoint.") from None

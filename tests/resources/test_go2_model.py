@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from legged_gym import LEGGED_GYM_ROOT_DIR
-from legged_gym.sim.batch_sim import build_model
+from legged_gym.sim.batch_sim import build_spec, compile_spec
 from legged_gym.sim.terrain import Terrain, TerrainCfg
 
 MJCF = f"{LEGGED_GYM_ROOT_DIR}/resources/robots/go2/go2.xml"
@@ -49,7 +49,7 @@ def test_kinematics_hip_and_foot_offsets(model):
 
 
 def _plane_sim(model_pose, torque_fn, seconds):
-    model = build_model(MJCF, Terrain(TerrainCfg(mesh_type="plane"), np.random.default_rng(0)), 0.005)
+    model = compile_spec(build_spec(MJCF, Terrain(TerrainCfg(mesh_type="plane"), np.random.default_rng(0)), 0.005), {})
     data = mujoco.MjData(model)
     data.qpos[2], data.qpos[7:] = model_pose
     for _ in range(int(seconds / 0.005)):

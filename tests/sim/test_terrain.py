@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 import torch
 
-from legged_gym.sim.batch_sim import BatchSim, build_model
+from legged_gym.sim.batch_sim import BatchSim, build_spec, compile_spec
 from legged_gym.sim.terrain import Terrain, TerrainCfg
 from legged_gym import LEGGED_GYM_ROOT_DIR
 
@@ -27,7 +27,7 @@ def test_smooth_fraction_mixes_smooth_and_rough_tiles():
 
 def test_height_lookup_matches_mujoco_heightfield():
     terrain = Terrain(TerrainCfg(**SMALL), np.random.default_rng(2))
-    model = build_model(MJCF, terrain, 0.005)
+    model = compile_spec(build_spec(MJCF, terrain, 0.005), {})
     sim = BatchSim(model, 1, 1, [model.joint(j).name for j in model.actuator_trnid[:, 0]])
     sim.qpos[0, 2] = 10.0  # robot out of the way
     rng = np.random.default_rng(3)

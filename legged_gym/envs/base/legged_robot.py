@@ -20,7 +20,7 @@ from tensordict import TensorDict
 from legged_gym.actuators import BiomechanicalActuator
 from legged_gym.envs.base.legged_robot_config import LeggedRobotCfg
 from legged_gym.schedules import Growth
-from legged_gym.sim.batch_sim import BatchSim, build_model
+from legged_gym.sim.batch_sim import BatchSim, build_spec, compile_spec, motor_joints
 from legged_gym.sim.terrain import Terrain
 from legged_gym.utils.config import ConfigError
 from legged_gym.utils.math import quat_rotate_inverse, yaw_of
@@ -52,10 +52,9 @@ class LeggedRobot:
         self.rng = np.random.default_rng(cfg.env.seed)
         self.gen = torch.Generator().manual_seed(cfg.env.seed)
         self.terrain = Terrain(cfg.terrain, self.rng)
-        model = build_model(cfg.asset.file, self.terrain, cfg.sim.dt)
-        self.joint_names = [model.joint(j).name for j in model.actuator_trnid[:, 0]]
-        for name, limits in self._joint_ranges(self.joint_names).items():
-            model.joint(name).range[:] = limits
+        self.spec = build_spec(cfg.asset.file, self.terrain, cfg.sim.dt)
+        self.joint_names = motor_joints(self.spec)
+        model = compile_spec(self.spec, self._joint_ranges(self.joint_names))
         self.sim = BatchSim(model, self.num_envs, cfg.sim.threads, self.joint_names)
         self.num_actions = len(self.joint_names)
         self.growth = Growth(cfg.growth, cfg.sim.dt)

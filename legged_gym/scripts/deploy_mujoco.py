@@ -1,0 +1,203 @@
+"""Standalone sim-to-sim check: run an exported policy in plain MuJoCo.
+
+    python legged_gym/scripts/deploy_mujoco.py --policy logs/<experiment>/<run>/exported --command 1.0,0,0
+
+Uses only numpy, mujoco and the TorchScript file of the export; everything it
+needs (observation layout and scales, the biomechanical model's constants,
+joint order, default pose, rates, the scene) comes from the export's
+deploy.json, so it doubles as a reference for a robot-side implementation.
+The robot starts lying flat, as in training. Prints the same summary table as
+play.py.
+"""
+
+import argparse
+import json
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import torch
+
+FALL_HEIGHT, FALL_SECONDS, STAND_HEIGHT = 0.12, 1.0, 0.2  # [m], [s], [m]
+SETTLE_SECONDS = 0.5  # the spawn drop: heights before this do not count as standing
+
+
+class FallDetector:
+    """Counts robots that fell: flipped, or down (base below 0.12 m for 1 s) after having stood up (0.2 m)."""
+
+    def __init__(self, n: int, dt: float):
+        self.dt = dt
+        self.t = 0.0
+        self.stood = np.zeros(n, dtype=bool)
+        self.low_time = np.zeros(n)
+        self.fallen = np.zeros(n, dtype=bool)
+
+    def update(self, base_height: np.ndarray, flipped: np.ndarray) -> None:
+        self.t += self.dt
+        self.stood |= (base_height > STAND_HEIGHT) & (self.t > SETTLE_SECONDS)
+        self.low_time = np.where(base_height < FALL_HEIGHT, self.low_time + self.dt, 0.0)
+        self.fallen |= flipped | (self.stood & (self.low_time >= FALL_SECONDS))
+
+    @property
+    def count(self) -> int:
+        return int(self.fallen.sum())
+
+
+@dataclass
+class Summary:
+    """Per-step records of a rollout of n robots, and the table both play and deploy print."""
+    cmd: list = field(default_factory=list)  # (n, 3) commanded vx, vy, yaw rate
+    vel: list = field(default_factory=list)  # (n, 3) achieved body vx, vy, yaw rate
+    tau: list = field(default_factory=list)  # (n, 12) motor torques
+    zeta: list = field(default_factory=list)  # (n, 12) fatigue
+    est_err: list = field(default_factory=list)  # (n,) |v_estimate - v| [m/s]
+    falls: int = 0
+    robots: int = 1
+    seconds: float = 0.0
+
+    def add(self, cmd, vel, tau, zeta, est_err):
+        for name, value in zip(("cmd", "vel", "tau", "zeta", "est_err"), (cmd, vel, tau, zeta, est_err)):
+            getattr(self, name).append(np.asarray(value, dtype=np.float64))
+
+    def figures(self, skip_s: float = 2.0) -> dict:
+        """Means over robots and time, after the first `skip_s` seconds (standing up)."""
+        steps = len(self.cmd)
+        start = min(int(steps * skip_s / max(self.seconds, 1e-9)), steps - 1)
+        cmd, vel = np.stack(self.cmd[start:]), np.stack(self.vel[start:])
+        tau = np.abs(np.stack(self.tau))
+        return {"cmd": cmd.mean((0, 1)), "vel": vel.mean((0, 1)), "err": np.abs(vel - cmd).mean((0, 1)),
+                "falls": self.falls, "tau_mean": tau.mean(), "tau_peak": tau.max(),
+                "zeta": np.stack(self.zeta).mean(), "est_err": np.stack(self.est_err).mean()}
+
+    def table(self) -> str:
+        f = self.figures()
+        rows = [f"{'':18}{'vx [m/s]':>10}{'vy [m/s]':>10}{'yaw [rad/s]':>12}",
+                f"{'commanded':18}" + "".join(f"{v:>10.3f}" for v in f["cmd"][:2]) + f"{f['cmd'][2]:>12.3f}",
+                f"{'achieved':18}" + "".join(f"{v:>10.3f}" for v in f["vel"][:2]) + f"{f['vel'][2]:>12.3f}",
+                f"{'tracking error':18}" + "".join(f"{v:>10.3f}" for v in f["err"][:2]) + f"{f['err'][2]:>12.3f}",
+                f"falls: {f['falls']} of {self.robots} robots in {self.seconds:.1f} s",
+                f"torque |tau|: mean {f['tau_mean']:.2f} N m, peak {f['tau_peak']:.2f} N m",
+                f"fatigue zeta: mean {f['zeta']:.3f}",
+                f"estimator error: {f['est_err']:.3f} m/s"]
+        return "\n".join(rows)
+
+
+class Actuator:
+    """The biomechanical model as deploy.json describes it (one robot)."""
+
+    def __init__(self, spec: dict):
+        a = spec["actuator"]
+        self.kappa, self.gamma, self.beta, self.tau_limit = a["kappa"], a["gamma"], a["beta"], a["tau_limit"]
+        self.stages = a["stages"]
+        self.qdot_limit, self.bound = np.array(a["qdot_limit"]), np.array(a["torque_bound"])
+        self.dt = spec["control"]["sim_dt"]
+        self.alpha = self.tau = self.zeta = np.zeros(len(self.bound))
+
+    def step(self, action: np.ndarray, qdot: np.ndarray) -> np.ndarray:
+        drive = action * self.kappa / self.tau_limit
+        alpha = np.tanh(drive) if self.stages["activation"] else drive
+        if self.stages["smoothing"]:
+            alpha = self.gamma * alpha + (1 - self.gamma) * self.alpha
+        self.alpha = alpha
+        tau = self.tau_limit * alpha
+        if self.stages["hill"]:
+            tau = tau * (1 - np.sign(alpha) * qdot / self.qdot_limit)
+        self.tau = np.clip(tau, -self.bound, self.bound)
+        if self.stages["fatigue"]:
+            self.zeta = (self.zeta + np.abs(self.tau) * self.dt) * self.beta
+        return self.tau
+
+
+def body_frame(quat: np.ndarray, v: np.ndarray) -> np.ndarray:
+    out = np.zeros(3)
+    inv = np.zeros(4)
+    mujoco.mju_negQuat(inv, quat)
+    mujoco.mju_rotVecQuat(out, v, inv)
+    return out
+
+
+def rollout(export_dir: Path, command, seconds: float) -> Summary:
+    spec = json.loads((export_dir / "deploy.json").read_text())
+    model = mujoco.MjModel.from_xml_path(str(export_dir / spec["scene"]))
+    data = mujoco.MjData(model)
+    policy = torch.jit.load(str(export_dir / spec["policy"]["torchscript"]))
+    o = spec["observation"]
+    sc = o["scales"]
+    q0 = np.array(spec["default_joint_pos"])
+    qadr = [model.joint(n).qposadr[0] for n in spec["joint_names"]]
+    dadr = [model.joint(n).dofadr[0] for n in spec["joint_names"]]
+    acc_adr = model.sensor("imu_acc").adr[0]
+    lowest = _lying_height(model, data, qadr, q0)
+    data.qpos[2], data.qpos[qadr] = lowest, q0
+    mujoco.mj_forward(model, data)
+    actuator = Actuator(spec)
+    sim_dt, f = spec["control"]["sim_dt"], spec["control"]["policy_frequency"]
+    substeps = max(int(round(1.0 / (f * sim_dt))), 1)
+    cmd = np.asarray(command, dtype=np.float64)
+    history = None
+    summary = Summary(robots=1, seconds=seconds)
+    falls = FallDetector(1, sim_dt * substeps)
+    for _ in range(int(round(seconds * f))):
+        quat = data.qpos[3:7]
+        v, w = body_frame(quat, data.qvel[0:3]), data.qvel[3:6].copy()
+        g = body_frame(quat, np.array([0.0, 0.0, -1.0]))
+        q, qdot = data.qpos[qadr] - q0, data.qvel[dadr]
+        frame = np.concatenate([q * sc["q - q_default"], qdot * sc["qdot"], data.sensordata[acc_adr:acc_adr + 3] * sc["acc"],
+                                w * sc["w"], g])
+        history = np.tile(frame, (o["history_length"], 1)) if history is None else np.vstack([history[1:], frame])
+        obs = np.concatenate([w * sc["w"], g, q * sc["q - q_default"], qdot * sc["qdot"], cmd * np.array(sc["cmd"]),
+                              actuator.tau, actuator.zeta]).clip(-o["clip"], o["clip"])
+        with torch.no_grad():
+            hist_t = torch.tensor(history.reshape(1, -1), dtype=torch.float32)
+            action = policy(torch.tensor(obs[None], dtype=torch.float32), hist_t)[0].numpy()
+            v_est = policy.estimator(hist_t)[0].numpy()
+        for _ in range(substeps):
+            data.ctrl[:] = actuator.step(action, data.qvel[dadr])
+            mujoco.mj_step(model, data)
+        flipped = body_frame(data.qpos[3:7], np.array([0.0, 0.0, -1.0]))[2] > 0
+        falls.update(np.array([data.qpos[2]]), np.array([flipped]))
+        summary.falls = falls.count
+        vel = np.array([v[0], v[1], w[2]])
+        summary.add(cmd[None], vel[None], actuator.tau[None], actuator.zeta[None], [np.linalg.norm(v_est - v)])
+    return summary
+
+
+def _lying_height(model, data, qadr, q0) -> float:
+    """Lowest base height at which no geom touches the floor (the robot then lies flat)."""
+    for z in np.arange(0.08, 0.4, 0.002):
+        data.qpos[:] = model.qpos0
+        data.qpos[2], data.qpos[qadr] = z, q0
+        mujoco.mj_forward(model, data)
+        if all(data.contact[i].dist >= 0 for i in range(data.ncon)):
+            return float(z)
+    return 0.4
+
+
+def parse_command(text: str) -> list[float]:
+    try:
+        values = [float(x) for x in text.split(",")]
+    except ValueError:
+        values = []
+    if len(values) != 3:
+        raise argparse.ArgumentTypeError(f"--command must be vx,vy,yaw (three numbers), got '{text}'")
+    return values
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--policy", required=True, help="an exported policy folder (with deploy.json)")
+    p.add_argument("--command", type=parse_command, default=[1.0, 0.0, 0.0], help="vx,vy,yaw (default 1,0,0)")
+    p.add_argument("--seconds", type=float, default=10.0)
+    args = p.parse_args(argv)
+    export_dir = Path(args.policy)
+    if not (export_dir / "deploy.json").is_file():
+        print(f"error: {export_dir} has no deploy.json; export one with play.py first.", file=sys.stderr)
+        return 2
+    print(rollout(export_dir, args.command, args.seconds).table())
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

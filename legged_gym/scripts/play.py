@@ -1,0 +1,231 @@
+"""Roll out a trained policy at full capacity; video, torque plot, viewer; export it for deployment.
+
+    python legged_gym/scripts/play.py --task=go2_sata [--load_run RUN] [--checkpoint N]
+        [--num_envs 16] [--seconds 10] [--command 1.0,0,0] [--video out.mp4] [--plot out.png] [--viewer]
+
+Deployment conditions: G = 1 (tau_end, f_end, full-capacity rewards), the
+actor sees the estimated velocity, no pushes, no action/observation loss, no
+observation noise. The policy is exported to <run>/exported/ (see
+legged_gym/utils/export.py) and a summary table is printed.
+"""
+
+import os
+import sys
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from legged_gym.envs import task_registry
+from legged_gym.scripts.deploy_mujoco import FallDetector, Summary, parse_command
+from legged_gym.scripts.train import LOG_ROOT
+from legged_gym.utils import cli
+from legged_gym.utils.config import ConfigError, apply_overrides, load_yaml
+from legged_gym.utils.export import export_policy
+from legged_gym.utils.runs import find_checkpoint, load_checkpoint, resolve_device
+
+DEPLOYMENT = ["growth.fixed_G=1.0", "domain_rand.push_robots=false", "domain_rand.action_loss_prob=0",
+              "domain_rand.obs_loss_prob=0", "noise.add_noise=false"]
+FPS = 30
+
+
+def parse_args(argv=None):
+    p = cli.parser(__doc__.split("\n")[0])
+    p.add_argument("--seconds", type=float, default=10.0, help="simulated seconds")
+    p.add_argument("--command", type=parse_command, help="fixed command vx,vy,yaw (default: the task's sampling)")
+    p.add_argument("--video", help="write an MP4 of robot 0 (offscreen, MUJOCO_GL=egl)")
+    p.add_argument("--plot", help="write a PNG of one leg's actions, torques, joint velocities and fatigue")
+    p.add_argument("--viewer", action="store_true", help="MuJoCo's interactive viewer (needs a display)")
+    p.add_argument("--log_root", default=str(LOG_ROOT))
+    p.set_defaults(num_envs=16)
+    return p.parse_args(argv)
+
+
+def load_policy(args, extra_overrides=()):
+    """Env at deployment conditions and the inference policy of a checkpoint; ConfigError on mistakes."""
+    from rsl_rl.runners import OnPolicyRunner
+
+    env_cfg = task_registry.get_env_cfg(args.task)
+    train_cfg = task_registry.get_train_cfg(args.task)
+    cli.apply_args(args, env_cfg, train_cfg)
+    path = find_checkpoint(args.log_root, train_cfg.runner.experiment_name, args.load_run, args.checkpoint)
+    for cfg, name in ((env_cfg, "env.yaml"), (train_cfg, "train.yaml")):
+        if (path.parent / name).is_file():
+            load_yaml(cfg, path.parent / name)
+    cli.apply_args(args, env_cfg, train_cfg)  # the command line wins over the run's configs
+    apply_overrides(env_cfg, [*DEPLOYMENT, *command_overrides(args.command), *extra_overrides])
+    device = resolve_device(args.rl_device)
+    env = task_registry.make_env(args.task, env_cfg, device=device)
+    runner = OnPolicyRunner(env, train_cfg.to_rsl_rl(env_cfg.obs_scales.lin_vel, "estimate"), None, device)
+    load_checkpoint(runner, path)
+    return env, runner.get_inference_policy(device), path
+
+
+def command_overrides(command) -> list[str]:
+    """A fixed command as degenerate command ranges (at G = 1 the ranges are used as they are)."""
+    if command is None:
+        return []
+    vx, vy, yaw = command
+    return [f"commands.lin_vel_x=[{vx}, {vx}]", f"commands.lin_vel_y=[{vy}, {vy}]", f"commands.ang_vel_yaw=[{yaw}, {yaw}]"]
+
+
+def check_outputs(args) -> None:
+    for out in (args.video, args.plot):
+        if out and not Path(out).resolve().parent.is_dir():
+            raise ConfigError(f"Folder of '{out}' does not exist; create it or choose another path.")
+    if args.viewer and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        raise ConfigError("--viewer needs a display (DISPLAY is not set); use --video out.mp4 instead.")
+
+
+class VideoRecorder:
+    """Robot 0 through the model's tracking camera, to a temporary file renamed when complete."""
+
+    def __init__(self, env, path: str, width=640, height=480):
+        import imageio.v2 as imageio
+        import mujoco
+        self.env, self.path = env, Path(path)
+        self.model = env.sim.batch.get_model(0)
+        self.data = mujoco.MjData(self.model)
+        self.renderer = mujoco.Renderer(self.model, height, width)
+        self.tmp = self.path.with_name(f".{self.path.stem}.part{self.path.suffix}")
+        self.writer = imageio.get_writer(self.tmp, fps=FPS, codec="libx264", macro_block_size=8)
+        self.frames, self.next_t = 0, 0.0
+
+    def maybe_capture(self, t: float) -> None:
+        import mujoco
+        if t + 1e-9 < self.next_t:
+            return
+        self.env.sim.batch.get_data(0, self.data)
+        mujoco.mj_forward(self.model, self.data)
+        self.renderer.update_scene(self.data, camera="track")
+        self.writer.append_data(self.renderer.render())
+        self.frames += 1
+        self.next_t += 1.0 / FPS
+
+    def close(self, ok: bool) -> None:
+        self.writer.close()
+        self.renderer.close()
+        if ok:
+            self.tmp.replace(self.path)
+        else:
+            self.tmp.unlink(missing_ok=True)
+
+
+def run(env, policy, args, summary: Summary, trace: dict, video=None, viewer=None) -> None:
+    obs = env.get_observations()
+    falls = FallDetector(env.num_envs, 0.0)
+    t = 0.0
+    while t < args.seconds:
+        if viewer is not None:  # keyboard commands take effect from the next observation
+            env.commands[:] = torch.tensor(args.command)
+        with torch.no_grad():
+            actions = policy(obs)
+            v_est = policy.estimate_velocity(obs["estimator_history"])
+        true_v = env.base_lin_vel.clone()
+        obs, _, _, _ = env.step(actions)
+        t += env.step_dt
+        falls.dt = env.step_dt
+        falls.update(env.base_height.numpy(), env.termination_flags["flipped"].numpy())
+        summary.falls = falls.count
+        vel = torch.stack([env.base_lin_vel[:, 0], env.base_lin_vel[:, 1], env.base_ang_vel[:, 2]], 1)
+        summary.add(env.commands.numpy(), vel.numpy(), env.actuator.tau.numpy(), env.actuator.zeta.numpy(),
+                    (v_est.cpu() - true_v).norm(dim=1).numpy())
+        for key, value in (("t", t), ("action", actions[0, :3].cpu() * env.cfg.actuator.kappa),
+                           ("tau", env.actuator.tau[0, :3]), ("qdot", env.dof_vel[0, :3]),
+                           ("zeta", env.actuator.zeta[0, :3])):
+            trace.setdefault(key, []).append(np.asarray(value))
+        if video is not None:
+            video.maybe_capture(t)
+        if viewer is not None:
+            if not viewer.is_running():
+                break
+            viewer.sync_from(env)
+
+
+def plot_leg(trace: dict, path: str, joint_names) -> None:
+    """The paper's "stomp" style traces for one leg: kappa a vs tau, joint velocity, fatigue."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    t = np.array(trace["t"])
+    fig, axes = plt.subplots(3, 3, figsize=(12, 7), sharex=True)
+    for j in range(3):
+        axes[0, j].plot(t, np.array(trace["action"])[:, j], label="kappa a (policy)", alpha=0.7)
+        axes[0, j].plot(t, np.array(trace["tau"])[:, j], label="tau (after biomechanical model)")
+        axes[0, j].set_title(joint_names[j])
+        axes[1, j].plot(t, np.array(trace["qdot"])[:, j], color="tab:green")
+        axes[2, j].plot(t, np.array(trace["zeta"])[:, j], color="tab:red")
+    axes[0, 0].set_ylabel("torque [N m]")
+    axes[1, 0].set_ylabel("qdot [rad/s]")
+    axes[2, 0].set_ylabel("fatigue zeta")
+    axes[0, 0].legend(fontsize=8)
+    for ax in axes[2]:
+        ax.set_xlabel("time [s]")
+    fig.tight_layout()
+    tmp = Path(path).with_name(f".{Path(path).stem}.part.png")
+    fig.savefig(tmp, dpi=100)
+    plt.close(fig)
+    tmp.replace(path)
+
+
+class Viewer:
+    """MuJoCo's passive viewer on robot 0; arrows change vx / yaw, space stops."""
+
+    def __init__(self, env, args):
+        import mujoco
+        import mujoco.viewer
+        self.model = env.sim.batch.get_model(0)
+        self.data = mujoco.MjData(self.model)
+        self.args = args
+        args.command = args.command or [0.0, 0.0, 0.0]
+        self.handle = mujoco.viewer.launch_passive(self.model, self.data, key_callback=self.on_key)
+
+    def on_key(self, key: int) -> None:
+        step = {265: (0, 0.1), 264: (0, -0.1), 263: (2, 0.2), 262: (2, -0.2)}  # up, down, left, right
+        if key == 32:  # space
+            self.args.command = [0.0, 0.0, 0.0]
+        elif key in step:
+            axis, delta = step[key]
+            self.args.command[axis] += delta
+
+    def is_running(self) -> bool:
+        return self.handle.is_running()
+
+    def sync_from(self, env) -> None:
+        import mujoco
+        env.sim.batch.get_data(0, self.data)
+        mujoco.mj_forward(self.model, self.data)
+        self.handle.sync()
+
+
+def main(argv=None) -> int:
+    args = parse_args(argv)
+    try:
+        check_outputs(args)
+        env, policy, path = load_policy(args)
+        export_dir = export_policy(policy, env, path.parent / "exported")
+    except ConfigError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    print(f"Loaded {path}; exported to {export_dir}")
+    summary, trace = Summary(robots=env.num_envs, seconds=args.seconds), {}
+    video = VideoRecorder(env, args.video) if args.video else None
+    viewer = Viewer(env, args) if args.viewer else None
+    ok = False
+    try:
+        run(env, policy, args, summary, trace, video, viewer)
+        ok = True
+    finally:
+        if video is not None:
+            video.close(ok)
+    print(summary.table())
+    if video is not None:
+        print(f"Video: {args.video} ({video.frames} frames at {FPS} fps)")
+    if args.plot:
+        plot_leg(trace, args.plot, env.joint_names)
+        print(f"Plot: {args.plot}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
