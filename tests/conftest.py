@@ -1,3 +1,7 @@
+import os
+
+os.environ.setdefault("MUJOCO_GL", "egl")  # offscreen rendering for the video tests; read at mujoco import
+
 import pytest
 
 from legged_gym.envs import task_registry

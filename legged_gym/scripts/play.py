@@ -13,6 +13,9 @@ import os
 import sys
 from pathlib import Path
 
+if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+    os.environ.setdefault("MUJOCO_GL", "egl")  # offscreen video; read when mujoco is first imported
+
 import numpy as np
 import torch
 
@@ -80,7 +83,7 @@ def check_outputs(args) -> None:
 class VideoRecorder:
     """Robot 0 through the model's tracking camera, to a temporary file renamed when complete."""
 
-    def __init__(self, env, path: str, width=640, height=480):
+    def __init__(self, env, path: str, seconds: float, width=640, height=480):
         import imageio.v2 as imageio
         import mujoco
         self.env, self.path = env, Path(path)
@@ -89,11 +92,11 @@ class VideoRecorder:
         self.renderer = mujoco.Renderer(self.model, height, width)
         self.tmp = self.path.with_name(f".{self.path.stem}.part{self.path.suffix}")
         self.writer = imageio.get_writer(self.tmp, fps=FPS, codec="libx264", macro_block_size=8)
-        self.frames, self.next_t = 0, 0.0
+        self.frames, self.next_t, self.max_frames = 0, 0.0, int(round(seconds * FPS))
 
     def maybe_capture(self, t: float) -> None:
         import mujoco
-        if t + 1e-9 < self.next_t:
+        if t + 1e-9 < self.next_t or self.frames >= self.max_frames:
             return
         self.env.sim.batch.get_data(0, self.data)
         mujoco.mj_forward(self.model, self.data)
@@ -209,7 +212,7 @@ def main(argv=None) -> int:
         return 2
     print(f"Loaded {path}; exported to {export_dir}")
     summary, trace = Summary(robots=env.num_envs, seconds=args.seconds), {}
-    video = VideoRecorder(env, args.video) if args.video else None
+    video = VideoRecorder(env, args.video, args.seconds) if args.video else None
     viewer = Viewer(env, args) if args.viewer else None
     ok = False
     try:

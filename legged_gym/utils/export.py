@@ -92,7 +92,7 @@ def export_policy(actor, env, out_dir: Path) -> Path:
     history = torch.zeros(1, spec["policy"]["inputs"]["history"])
     torch.jit.script(policy).save(str(out_dir / "policy.pt"))
     torch.onnx.export(policy, (obs, history), str(out_dir / "policy.onnx"), input_names=["obs", "history"],
-                      output_names=["action"], opset_version=18, dynamo=True, external_data=False)
+                      output_names=["action"], opset_version=18, dynamo=True, external_data=False, verbose=False)
     (out_dir / "deploy.json").write_text(json.dumps(spec, indent=2))
     scene = build_spec(env.cfg.asset.file, Terrain(TerrainCfg(mesh_type="plane"), None), env.cfg.sim.dt)
     for name, (lo, hi) in env._joint_ranges(env.joint_names).items():

@@ -1,0 +1,103 @@
+"""play.py, the export and the standalone deploy loop, on a policy trained for two iterations."""
+
+import json
+
+import imageio.v2 as imageio
+import numpy as np
+import onnx
+import pytest
+import torch
+from onnx.reference import ReferenceEvaluator
+
+from legged_gym.scripts import deploy_mujoco, play, train
+
+
+@pytest.fixture(scope="module")
+def log_root(tmp_path_factory):
+    root = tmp_path_factory.mktemp("logs")
+    assert train.main(["--task", "go2_sata", "--log_root", str(root), "--num_envs", "16", "--sim_threads", "1",
+                       "--max_iterations", "2", "--set", "terrain.mesh_type=plane"]) == 0
+    return root
+
+
+def play_args(log_root, *extra):
+    return ["--task", "go2_sata", "--log_root", str(log_root), "--num_envs", "2", "--sim_threads", "1", *extra]
+
+
+def test_video_has_the_expected_frames_and_shows_the_robot(log_root, tmp_path):
+    out = tmp_path / "robot.mp4"
+    assert play.main(play_args(log_root, "--seconds", "1.0", "--video", str(out), "--command", "1.0,0,0")) == 0
+    frames = np.stack([frame for frame in imageio.get_reader(out)])  # the reader reports len() = inf
+    assert len(frames) == 30
+    assert frames[0].std() > 10  # not a uniform frame
+    assert not list(tmp_path.glob(".*part*"))
+
+
+def test_plot_is_written(log_root, tmp_path):
+    out = tmp_path / "leg.png"
+    assert play.main(play_args(log_root, "--seconds", "0.5", "--plot", str(out))) == 0
+    assert out.stat().st_size > 10_000
+
+
+def test_exported_graphs_reproduce_the_pytorch_policy(log_root):
+    args = play.parse_args(play_args(log_root))
+    env, policy, path = play.load_policy(args)
+    export_dir = play.export_policy(policy, env, path.parent / "exported")
+    for _ in range(5):
+        obs, *_ = env.step(policy(env.get_observations()))
+    with torch.no_grad():
+        expected = policy(obs).numpy()
+    inputs = (obs["policy"][:, 3:], obs["estimator_history"])
+    scripted = torch.jit.load(str(export_dir / "policy.pt"))
+    with torch.no_grad():
+        jit_out = torch.cat([scripted(o[None], h[None]) for o, h in zip(*inputs)]).numpy()
+    assert np.allclose(jit_out, expected, atol=1e-5)
+    session = ReferenceEvaluator(onnx.load(str(export_dir / "policy.onnx")))
+    onnx_out = np.concatenate([session.run(None, {"obs": o[None].numpy(), "history": h[None].numpy()})[0]
+                               for o, h in zip(*inputs)])
+    assert np.allclose(onnx_out, expected, atol=1e-4)
+    spec = json.loads((export_dir / "deploy.json").read_text())
+    assert spec["actuator"]["kappa"] == 5.0 and spec["actuator"]["tau_limit"] == 23.5
+    assert spec["control"]["policy_frequency"] == 200.0 and len(spec["joint_names"]) == 12
+
+
+def test_deploy_loop_agrees_with_play(log_root):
+    args = play.parse_args(play_args(log_root, "--command", "1.0,0,0", "--num_envs", "1"))
+    env, policy, path = play.load_policy(args)
+    export_dir = play.export_policy(policy, env, path.parent / "exported")
+    summary = deploy_mujoco.Summary(robots=1, seconds=3.0)
+    args.seconds = 3.0
+    play.run(env, policy, args, summary, {})
+    deployed = deploy_mujoco.rollout(export_dir, [1.0, 0.0, 0.0], 3.0)
+    # a two-iteration policy barely moves: loose agreement on velocity, torque and fatigue
+    assert abs(summary.figures()["vel"][0] - deployed.figures()["vel"][0]) < 0.15
+    assert summary.figures()["tau_mean"] == pytest.approx(deployed.figures()["tau_mean"], rel=0.5)
+
+
+def test_no_runs_is_a_clear_error(tmp_path, capsys):
+    assert play.main(["--task", "go2_sata", "--log_root", str(tmp_path)]) == 2
+    assert "No run with checkpoints" in capsys.readouterr().err
+
+
+def test_missing_checkpoint_is_a_clear_error(log_root, capsys):
+    assert play.main(play_args(log_root, "--checkpoint", "77")) == 2
+    assert "model_77.pt not in" in capsys.readouterr().err
+
+
+def test_video_in_missing_folder_is_a_clear_error(log_root, tmp_path, capsys):
+    out = tmp_path / "nope" / "robot.mp4"
+    assert play.main(play_args(log_root, "--video", str(out))) == 2
+    assert "does not exist" in capsys.readouterr().err
+    assert not (tmp_path / "nope").exists()
+
+
+def test_viewer_without_display_is_a_clear_error(log_root, monkeypatch, capsys):
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    assert play.main(play_args(log_root, "--viewer")) == 2
+    assert "needs a display" in capsys.readouterr().err
+
+
+def test_deploy_without_export_is_a_clear_error(tmp_path, capsys):
+    assert deploy_mujoco.main(["--policy", str(tmp_path)]) == 2
+    assert "no deploy.json" in capsys.readouterr().err
