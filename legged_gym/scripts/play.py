@@ -56,20 +56,12 @@ def load_policy(args, extra_overrides=()):
         if (path.parent / name).is_file():
             load_yaml(cfg, path.parent / name)
     cli.apply_args(args, env_cfg, train_cfg)  # the command line wins over the run's configs
-    apply_overrides(env_cfg, [*DEPLOYMENT, *command_overrides(args.command), *extra_overrides])
+    apply_overrides(env_cfg, [*DEPLOYMENT, *extra_overrides])
     device = resolve_device(args.rl_device)
     env = task_registry.make_env(args.task, env_cfg, device=device)
     runner = OnPolicyRunner(env, train_cfg.to_rsl_rl(env_cfg.obs_scales.lin_vel, "estimate"), None, device)
     load_checkpoint(runner, path)
     return env, runner.get_inference_policy(device), path
-
-
-def command_overrides(command) -> list[str]:
-    """A fixed command as degenerate command ranges (at G = 1 the ranges are used as they are)."""
-    if command is None:
-        return []
-    vx, vy, yaw = command
-    return [f"commands.lin_vel_x=[{vx}, {vx}]", f"commands.lin_vel_y=[{vy}, {vy}]", f"commands.ang_vel_yaw=[{yaw}, {yaw}]"]
 
 
 def check_outputs(args) -> None:
@@ -115,12 +107,14 @@ class VideoRecorder:
 
 
 def run(env, policy, args, summary: Summary, trace: dict, video=None, viewer=None) -> None:
+    if args.command is not None:
+        env.set_fixed_commands(torch.tensor(args.command))
     obs = env.get_observations()
     falls = FallDetector(env.num_envs, 0.0)
     t = 0.0
     while t < args.seconds:
         if viewer is not None:  # keyboard commands take effect from the next observation
-            env.commands[:] = torch.tensor(args.command)
+            env.set_fixed_commands(torch.tensor(args.command))
         with torch.no_grad():
             actions = policy(obs)
             v_est = policy.estimate_velocity(obs["estimator_history"])

@@ -93,6 +93,7 @@ class LeggedRobot:
         self.actions = torch.zeros(n, self.num_actions)
         self.last_actions = torch.zeros_like(self.actions)
         self.commands = torch.zeros(n, 3)
+        self.fixed_commands = None
         self.episode_length_buf = torch.zeros(n, dtype=torch.long)
         self.reset_buf = torch.zeros(n, dtype=torch.bool)
         self.time_out_buf = torch.zeros(n, dtype=torch.bool)
@@ -214,7 +215,7 @@ class LeggedRobot:
         self.compute_reward()
         env_ids = self.reset_buf.nonzero().flatten()
         # rsl-rl ignores extras["log"] when "episode" is present: everything goes to "episode"
-        self.extras = {"time_outs": self.time_out_buf.to(self.device), "episode": self._growth_log()}
+        self.extras = {"time_outs": self.time_out_buf.to(self.device), "episode": self._step_log()}
         self.reset_idx(env_ids)
         if len(env_ids):
             self._refresh_state()
@@ -222,11 +223,14 @@ class LeggedRobot:
         self.last_actions = self.actions.clone()
         self.last_dof_vel = self.dof_vel.clone()
 
-    def _growth_log(self) -> dict:
+    def _step_log(self) -> dict:
+        """Scalars logged every step: growth, divergences, and how many robots are up."""
         self.diverged_count += int(self.diverged.sum())
         return {"Growth/G": self.G, "Growth/torque_limit": self.growth.tau_limit,
                 "Growth/policy_frequency": self.growth.f_policy, "Growth/step": float(self.growth.step_count),
-                "Sim/diverged_total": float(self.diverged_count)}
+                "Sim/diverged_total": float(self.diverged_count),
+                "Metrics/base_height": self.base_height.mean().item(),
+                "Metrics/standing_fraction": (self.base_height > 0.2).float().mean().item()}
 
     def _update_commands_and_pushes(self) -> None:
         every = max(int(round(self.cfg.commands.resampling_time_s * self.growth.f_policy)), 1)
@@ -251,8 +255,17 @@ class LeggedRobot:
         vx = (max(mid - half, c.lin_vel_x[0]), min(mid + half, c.lin_vel_x[1]))
         return vx, (c.lin_vel_y[0] * G, c.lin_vel_y[1] * G), (c.ang_vel_yaw[0] * G, c.ang_vel_yaw[1] * G)
 
+    def set_fixed_commands(self, commands: torch.Tensor) -> None:
+        """Hold every env at its own command (num_envs, 3) instead of sampling; for evaluation and play."""
+        self.fixed_commands = commands.to(torch.float32).expand(self.num_envs, 3).clone()
+        self.commands[:] = self.fixed_commands
+        self.compute_observations()
+
     def _resample_commands(self, env_ids: torch.Tensor) -> None:
         if len(env_ids) == 0:
+            return
+        if self.fixed_commands is not None:
+            self.commands[env_ids] = self.fixed_commands[env_ids]
             return
         ranges = torch.tensor(self.command_ranges(), dtype=torch.float32)
         u = torch.rand(len(env_ids), 3, generator=self.gen)

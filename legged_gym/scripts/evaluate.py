@@ -1,0 +1,125 @@
+"""Evaluation protocol: fixed seed, full capacity, estimated velocity, robots starting lying flat.
+
+    python legged_gym/scripts/evaluate.py --task=go2_sata [--load_run RUN | --policy <exported dir>]
+
+For flat ground and the task's rough terrain, 64 robots per command for 10 s,
+commands one non-zero component at a time: vx in {0, 0.5, 1, 1.5} m/s, vy in
+{-0.3, 0.3} m/s, yaw in {-1, 1} rad/s (all commands run at once, 64 robots
+each). Per command and terrain: mean tracking error of the commanded component
+over the last 8 s, fall rate (flipped, or base below 0.12 m for 1 s after
+standing), time to stand up (base above 0.2 m; 10 s if never), mean |torque|.
+The last line is machine-readable; vx_err averages the four vx commands.
+"""
+
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from legged_gym.envs import task_registry
+from legged_gym.scripts.deploy_mujoco import STAND_HEIGHT, FallDetector
+from legged_gym.scripts.play import DEPLOYMENT, load_policy
+from legged_gym.scripts.train import LOG_ROOT
+from legged_gym.utils import cli
+from legged_gym.utils.config import ConfigError, apply_overrides
+
+COMMANDS = [(0.0, 0, 0), (0.5, 0, 0), (1.0, 0, 0), (1.5, 0, 0), (0, -0.3, 0), (0, 0.3, 0), (0, 0, -1.0), (0, 0, 1.0)]
+ROBOTS, SECONDS, SCORED_FROM = 64, 10.0, 2.0
+
+
+class ExportedPolicy:
+    """An export's TorchScript graph behind the actor's interface (observation TensorDict -> action)."""
+
+    def __init__(self, export_dir: Path):
+        if not (export_dir / "deploy.json").is_file():
+            raise ConfigError(f"{export_dir} has no deploy.json; export a policy with play.py first.")
+        self.spec = json.loads((export_dir / "deploy.json").read_text())
+        self.graph = torch.jit.load(str(export_dir / self.spec["policy"]["torchscript"]))
+
+    def __call__(self, obs):
+        return self.graph(obs["policy"][:, 3:], obs["estimator_history"])
+
+
+def make(args, terrain: str):
+    overrides = [f"env.num_envs={ROBOTS * len(COMMANDS)}", f"terrain.mesh_type={terrain}", "env.episode_length_s=1000"]
+    if args.policy:
+        policy = ExportedPolicy(Path(args.policy))
+        cfg = task_registry.get_env_cfg(policy.spec["task"] or args.task)
+        apply_overrides(cfg, [*DEPLOYMENT, *overrides, f"env.seed={args.seed or 1}"])
+        return task_registry.make_env(cfg.name, cfg), policy
+    args.num_envs = ROBOTS * len(COMMANDS)
+    env, policy, _ = load_policy(args, overrides)
+    return env, policy
+
+
+def rollout(env, policy) -> dict:
+    """Per-command figures for one terrain; all commands in one batch."""
+    commands = torch.tensor(COMMANDS, dtype=torch.float32).repeat_interleave(ROBOTS, 0)
+    env.set_fixed_commands(commands)
+    obs = env.get_observations()
+    falls, t = FallDetector(env.num_envs, 0.0), 0.0
+    stand_time = np.full(env.num_envs, SECONDS)
+    err_sum, err_n, torque_sum, steps = np.zeros(env.num_envs), 0, np.zeros(env.num_envs), 0
+    axis = np.argmax(np.abs(np.array(COMMANDS)), 1).repeat(ROBOTS)
+    axis[: ROBOTS] = 0  # the zero command tracks vx = 0
+    while t < SECONDS - 1e-9:
+        with torch.no_grad():
+            obs, _, _, _ = env.step(policy(obs))
+        t += env.step_dt
+        falls.dt = env.step_dt
+        height = env.base_height.numpy()
+        falls.update(height, env.termination_flags["flipped"].numpy())
+        stand_time = np.where((height > STAND_HEIGHT) & (stand_time == SECONDS) & (t > 0.5), t, stand_time)
+        achieved = torch.stack([env.base_lin_vel[:, 0], env.base_lin_vel[:, 1], env.base_ang_vel[:, 2]], 1).numpy()
+        if t >= SCORED_FROM:
+            err_sum += np.abs(achieved - commands.numpy())[np.arange(env.num_envs), axis]
+            err_n += 1
+        torque_sum += env.actuator.tau.abs().mean(1).numpy()
+        steps += 1
+    def per(x):
+        return x.reshape(len(COMMANDS), ROBOTS).mean(1)
+
+    return {"err": per(err_sum / max(err_n, 1)), "fall": per(falls.fallen.astype(float)),
+            "stand": per(stand_time), "torque": per(torque_sum / steps)}
+
+
+def report(results: dict) -> str:
+    lines = [f"{'terrain':8}{'command (vx, vy, yaw)':>24}{'err':>8}{'falls':>8}{'stand s':>9}{'|tau|':>8}"]
+    for terrain, r in results.items():
+        for i, c in enumerate(COMMANDS):
+            lines.append(f"{terrain:8}{str(tuple(float(x) for x in c)):>24}{r['err'][i]:>8.3f}{r['fall'][i]:>8.3f}"
+                         f"{r['stand'][i]:>9.2f}{r['torque'][i]:>8.2f}")
+    flat, rough = results["flat"], results["rough"]
+
+    def both(key, idx):
+        return float(np.mean([results[t][key][idx] for t in results]))
+
+    lines.append(f"eval: flat_vx_err={flat['err'][:4].mean():.3f} rough_vx_err={rough['err'][:4].mean():.3f} "
+                 f"fall_rate={both('fall', slice(None)):.3f} stand_up_s={both('stand', slice(None)):.2f} "
+                 f"yaw_err={both('err', slice(6, 8)):.3f}")
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    p = cli.parser(__doc__.split("\n")[0])
+    p.add_argument("--policy", help="an exported policy folder instead of a checkpoint")
+    p.add_argument("--log_root", default=str(LOG_ROOT))
+    args = p.parse_args(argv)
+    if args.seed is None:
+        args.seed = 1
+    try:
+        results = {}
+        for name, terrain in (("flat", "plane"), ("rough", "heightfield")):
+            env, policy = make(args, terrain)
+            results[name] = rollout(env, policy)
+    except ConfigError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    print(report(results))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
