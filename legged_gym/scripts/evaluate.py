@@ -26,7 +26,7 @@ from legged_gym.utils import cli
 from legged_gym.utils.config import ConfigError, apply_overrides
 
 COMMANDS = [(0.0, 0, 0), (0.5, 0, 0), (1.0, 0, 0), (1.5, 0, 0), (0, -0.3, 0), (0, 0.3, 0), (0, 0, -1.0), (0, 0, 1.0)]
-ROBOTS, SECONDS, SCORED_FROM = 64, 10.0, 2.0
+SCORED_FRACTION = 0.8  # tracking is scored over the last 8 s of 10
 
 
 class ExportedPolicy:
@@ -43,43 +43,43 @@ class ExportedPolicy:
 
 
 def make(args, terrain: str):
-    overrides = [f"env.num_envs={ROBOTS * len(COMMANDS)}", f"terrain.mesh_type={terrain}", "env.episode_length_s=1000"]
+    overrides = [f"env.num_envs={args.robots * len(COMMANDS)}", f"terrain.mesh_type={terrain}",
+                 "env.episode_length_s=1000"]
     if args.policy:
         policy = ExportedPolicy(Path(args.policy))
         cfg = task_registry.get_env_cfg(policy.spec["task"] or args.task)
         apply_overrides(cfg, [*DEPLOYMENT, *overrides, f"env.seed={args.seed or 1}"])
         return task_registry.make_env(cfg.name, cfg), policy
-    args.num_envs = ROBOTS * len(COMMANDS)
+    args.num_envs = args.robots * len(COMMANDS)
     env, policy, _ = load_policy(args, overrides)
     return env, policy
 
 
-def rollout(env, policy) -> dict:
+def rollout(env, policy, robots: int, seconds: float) -> dict:
     """Per-command figures for one terrain; all commands in one batch."""
-    commands = torch.tensor(COMMANDS, dtype=torch.float32).repeat_interleave(ROBOTS, 0)
+    commands = torch.tensor(COMMANDS, dtype=torch.float32).repeat_interleave(robots, 0)
     env.set_fixed_commands(commands)
     obs = env.get_observations()
     falls, t = FallDetector(env.num_envs, 0.0), 0.0
-    stand_time = np.full(env.num_envs, SECONDS)
+    stand_time = np.full(env.num_envs, seconds)
     err_sum, err_n, torque_sum, steps = np.zeros(env.num_envs), 0, np.zeros(env.num_envs), 0
-    axis = np.argmax(np.abs(np.array(COMMANDS)), 1).repeat(ROBOTS)
-    axis[: ROBOTS] = 0  # the zero command tracks vx = 0
-    while t < SECONDS - 1e-9:
+    axis = np.argmax(np.abs(np.array(COMMANDS)), 1).repeat(robots)  # the zero command scores vx
+    while t < seconds - 1e-9:
         with torch.no_grad():
             obs, _, _, _ = env.step(policy(obs))
         t += env.step_dt
         falls.dt = env.step_dt
         height = env.base_height.numpy()
         falls.update(height, env.termination_flags["flipped"].numpy())
-        stand_time = np.where((height > STAND_HEIGHT) & (stand_time == SECONDS) & (t > 0.5), t, stand_time)
+        stand_time = np.where((height > STAND_HEIGHT) & (stand_time == seconds) & (t > 0.5), t, stand_time)
         achieved = torch.stack([env.base_lin_vel[:, 0], env.base_lin_vel[:, 1], env.base_ang_vel[:, 2]], 1).numpy()
-        if t >= SCORED_FROM:
+        if t >= seconds * (1 - SCORED_FRACTION):
             err_sum += np.abs(achieved - commands.numpy())[np.arange(env.num_envs), axis]
             err_n += 1
         torque_sum += env.actuator.tau.abs().mean(1).numpy()
         steps += 1
     def per(x):
-        return x.reshape(len(COMMANDS), ROBOTS).mean(1)
+        return x.reshape(len(COMMANDS), robots).mean(1)
 
     return {"err": per(err_sum / max(err_n, 1)), "fall": per(falls.fallen.astype(float)),
             "stand": per(stand_time), "torque": per(torque_sum / steps)}
@@ -106,6 +106,8 @@ def main(argv=None) -> int:
     p = cli.parser(__doc__.split("\n")[0])
     p.add_argument("--policy", help="an exported policy folder instead of a checkpoint")
     p.add_argument("--log_root", default=str(LOG_ROOT))
+    p.add_argument("--robots", type=int, default=64, help="robots per command (protocol: 64)")
+    p.add_argument("--seconds", type=float, default=10.0, help="seconds per command (protocol: 10)")
     args = p.parse_args(argv)
     if args.seed is None:
         args.seed = 1
@@ -113,7 +115,7 @@ def main(argv=None) -> int:
         results = {}
         for name, terrain in (("flat", "plane"), ("rough", "heightfield")):
             env, policy = make(args, terrain)
-            results[name] = rollout(env, policy)
+            results[name] = rollout(env, policy, args.robots, args.seconds)
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2

@@ -101,3 +101,21 @@ def test_viewer_without_display_is_a_clear_error(log_root, monkeypatch, capsys):
 def test_deploy_without_export_is_a_clear_error(tmp_path, capsys):
     assert deploy_mujoco.main(["--policy", str(tmp_path)]) == 2
     assert "no deploy.json" in capsys.readouterr().err
+
+
+def test_evaluate_prints_the_protocol_line_for_an_export(log_root, capsys):
+    from legged_gym.scripts import evaluate
+    args = play.parse_args(play_args(log_root))
+    env, policy, path = play.load_policy(args)
+    export_dir = play.export_policy(policy, env, path.parent / "exported")
+    capsys.readouterr()
+    assert evaluate.main(["--policy", str(export_dir), "--robots", "1", "--seconds", "0.5", "--sim_threads", "1"]) == 0
+    out = capsys.readouterr().out.strip().splitlines()
+    assert len(out) == 1 + 16 + 1
+    assert out[-1].startswith("eval: flat_vx_err=") and "yaw_err=" in out[-1]
+
+
+def test_evaluate_without_export_is_a_clear_error(tmp_path, capsys):
+    from legged_gym.scripts import evaluate
+    assert evaluate.main(["--policy", str(tmp_path)]) == 2
+    assert "no deploy.json" in capsys.readouterr().err
