@@ -17,6 +17,8 @@ import math
 from dataclasses import dataclass
 from typing import Optional
 
+from legged_gym.utils.config import ConfigError
+
 
 @dataclass
 class GrowthCfg:
@@ -32,9 +34,9 @@ class GrowthCfg:
 class Growth:
     def __init__(self, cfg: GrowthCfg, sim_dt: float):
         if cfg.fixed_G is not None and not 0.0 <= cfg.fixed_G <= 1.0:
-            raise ValueError(f"growth.fixed_G must lie in [0, 1], got {cfg.fixed_G}.")
+            raise ConfigError(f"growth.fixed_G must lie in [0, 1], got {cfg.fixed_G}.")
         if cfg.f_end * sim_dt > 1.0 or cfg.f_start * sim_dt > 1.0:
-            raise ValueError(f"Policy frequency above the physics rate {1 / sim_dt:.0f} Hz; lower growth.f_end.")
+            raise ConfigError(f"Policy frequency above the physics rate {1 / sim_dt:.0f} Hz; lower growth.f_end.")
         self.cfg = cfg
         self.sim_dt = sim_dt
         self.step_count = 0  # physics substeps since training started

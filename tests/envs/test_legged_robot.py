@@ -178,3 +178,8 @@ def test_broken_mjcf_is_a_clear_error(tmp_path):
     bad.write_text("<mujoco><worldbody><body><geom type='sphere'/></worldbody></mujoco>")
     with pytest.raises(ConfigError, match="Cannot load robot MJCF"):
         task_registry.make_env("go2_sata", overrides=["env.num_envs=1", f"asset.file={bad}"])
+
+
+def test_unknown_reward_form_is_rejected(make_env):
+    with pytest.raises(ConfigError, match="rewards.form must be"):
+        make_env("rewards.form=mine", num_envs=1)

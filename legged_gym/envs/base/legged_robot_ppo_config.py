@@ -7,6 +7,9 @@ custom pieces plug in through `class_name` strings, rsl-rl itself is unmodified.
 from dataclasses import dataclass, field
 from typing import Optional
 
+from legged_gym.learning.actor import VELOCITY_SOURCES
+from legged_gym.utils.config import ConfigError
+
 
 @dataclass
 class PolicyCfg:
@@ -68,6 +71,9 @@ class LeggedRobotPPOCfg:
     def to_rsl_rl(self, velocity_scale: float, velocity_source: Optional[str] = None) -> dict:
         """The OnPolicyRunner dict; `velocity_source` overrides the training one (deployment: "estimate")."""
         p, e, a, r = self.policy, self.estimator, self.algorithm, self.runner
+        if e.train_velocity_source not in VELOCITY_SOURCES:
+            raise ConfigError(f"train.estimator.train_velocity_source must be one of {VELOCITY_SOURCES}, "
+                              f"got '{e.train_velocity_source}'.")
         return {
             "num_steps_per_env": r.num_steps_per_env,
             "save_interval": r.save_interval,

@@ -13,6 +13,7 @@ import torch
 from tensordict import TensorDict
 
 from legged_gym.envs.base.legged_robot import LeggedRobot
+from legged_gym.utils.config import ConfigError
 
 ACC_SCALE = 0.1  # IMU specific force [m/s^2] to O(1) estimator inputs
 
@@ -39,6 +40,8 @@ class Go2Sata(LeggedRobot):
 
     # ----- observations -------------------------------------------------------------------------
     def _init_buffers(self, model):
+        if self.cfg.rewards.form not in ("paper", "release"):
+            raise ConfigError(f"rewards.form must be 'paper' or 'release', got '{self.cfg.rewards.form}'.")
         super()._init_buffers(model)
         s, nz = self.cfg.obs_scales, self.cfg.noise
         j = self.num_actions
