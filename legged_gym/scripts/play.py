@@ -55,8 +55,9 @@ def load_policy(args, extra_overrides=()):
     for cfg, name in ((env_cfg, "env.yaml"), (train_cfg, "train.yaml")):
         if (path.parent / name).is_file():
             load_yaml(cfg, path.parent / name)
-    cli.apply_args(args, env_cfg, train_cfg)  # the command line wins over the run's configs
-    apply_overrides(env_cfg, [*DEPLOYMENT, *extra_overrides])
+    apply_overrides(env_cfg, DEPLOYMENT)
+    cli.apply_args(args, env_cfg, train_cfg)  # the command line wins over the run's and deployment's settings
+    apply_overrides(env_cfg, list(extra_overrides))
     device = resolve_device(args.rl_device)
     env = task_registry.make_env(args.task, env_cfg, device=device)
     runner = OnPolicyRunner(env, train_cfg.to_rsl_rl(env_cfg.obs_scales.lin_vel, "estimate"), None, device)

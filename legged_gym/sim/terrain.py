@@ -98,9 +98,14 @@ class Terrain:
         spec.worldbody.add_light(name="sun", type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL, pos=[0, 0, 5], dir=[0.3, 0.3, -1],
                                  diffuse=[0.8, 0.8, 0.8], castshadow=False)
         spec.visual.headlight.ambient = [0.4, 0.4, 0.4]
+        # a 1 m checker, so that motion reads in videos
+        spec.add_texture(name="grid", type=mujoco.mjtTexture.mjTEXTURE_2D, builtin=mujoco.mjtBuiltin.mjBUILTIN_CHECKER,
+                         rgb1=[0.55, 0.6, 0.65], rgb2=[0.42, 0.47, 0.52], width=64, height=64)
+        material = spec.add_material(name="grid", texrepeat=[1, 1], texuniform=True)
+        material.textures[mujoco.mjtTextureRole.mjTEXROLE_RGB] = "grid"
         if self.cfg.mesh_type == "plane":
             spec.worldbody.add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 0.05],
-                                    contype=0, conaffinity=0, rgba=[0.45, 0.5, 0.55, 1])
+                                    contype=0, conaffinity=0, material="grid")
             return name
         ny, nx = self.heights.shape
         lo, hi = float(self.heights.min()), float(self.heights.max())
@@ -110,7 +115,7 @@ class Terrain:
         spec.add_hfield(name="terrain", size=[half_x, half_y, span, 0.5], nrow=ny, ncol=nx,
                         userdata=normalized.ravel().tolist())
         spec.worldbody.add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_HFIELD, hfieldname="terrain",
-                                pos=[half_x, half_y, lo], contype=0, conaffinity=0, rgba=[0.45, 0.5, 0.55, 1])
+                                pos=[half_x, half_y, lo], contype=0, conaffinity=0, material="grid")
         return name
 
     def height_at(self, x: torch.Tensor, y: torch.Tensor) -> torch.Tensor:
