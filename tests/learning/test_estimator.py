@@ -9,6 +9,7 @@ from legged_gym.envs import task_registry
 def make_runner(make_env, velocity_source=None, **algorithm):
     env = make_env(num_envs=16)
     cfg = task_registry.get_train_cfg("go2_sata")
+    cfg.runner.torch_compile_mode = None
     for key, value in algorithm.items():
         setattr(cfg.algorithm, key, value)
     return OnPolicyRunner(env, cfg.to_rsl_rl(2.0, velocity_source), None, "cpu")

@@ -16,7 +16,8 @@ from legged_gym.scripts import deploy_mujoco, play, train
 def log_root(tmp_path_factory):
     root = tmp_path_factory.mktemp("logs")
     assert train.main(["--task", "go2_sata", "--log_root", str(root), "--num_envs", "16", "--sim_threads", "1",
-                       "--max_iterations", "2", "--set", "terrain.mesh_type=plane"]) == 0
+                       "--max_iterations", "2", "--set", "terrain.mesh_type=plane",
+                       "--set", "train.runner.torch_compile_mode=null"]) == 0
     return root
 
 

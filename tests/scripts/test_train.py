@@ -7,7 +7,8 @@ from tensorboard.backend.event_processing.event_accumulator import EventAccumula
 
 from legged_gym.scripts import train
 
-TINY = ["--num_envs", "16", "--sim_threads", "1", "--set", "terrain.mesh_type=plane", "--set", "train.runner.save_interval=1"]
+TINY = ["--num_envs", "16", "--sim_threads", "1", "--set", "terrain.mesh_type=plane", "--set", "train.runner.save_interval=1",
+        "--set", "train.runner.torch_compile_mode=null"]  # compiling costs ~40 s
 
 
 def run(tmp_path, *extra):
