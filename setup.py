@@ -14,6 +14,11 @@ setup(
         "tensorboard",
         "pyyaml",
         "tensordict",
+        "onnx",  # policy export (and its reference evaluator in the tests)
+        "onnxscript",  # torch.onnx's exporter
+        "imageio",  # play.py --video
+        "imageio-ffmpeg",  # its MP4 encoder, a bundled ffmpeg binary
+        "matplotlib",  # play.py --plot
     ],
     extras_require={"test": ["pytest"]},
 )
