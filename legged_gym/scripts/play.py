@@ -189,6 +189,9 @@ class Viewer:
     def is_running(self) -> bool:
         return self.handle.is_running()
 
+    def close(self) -> None:
+        self.handle.close()
+
     def sync_from(self, env) -> None:
         import mujoco
         env.sim.batch.get_data(0, self.data)
@@ -216,6 +219,8 @@ def main(argv=None) -> int:
     finally:
         if video is not None:
             video.close(ok)
+        if viewer is not None:
+            viewer.close()
     print(summary.table())
     if video is not None:
         print(f"Video: {args.video} ({video.frames} frames at {FPS} fps)")

@@ -183,3 +183,11 @@ def test_broken_mjcf_is_a_clear_error(tmp_path):
 def test_unknown_reward_form_is_rejected(make_env):
     with pytest.raises(ConfigError, match="rewards.form must be"):
         make_env("rewards.form=mine", num_envs=1)
+
+
+def test_ablation_tasks_switch_off_their_mechanism():
+    no_bio = task_registry.make_env("go2_sata_no_biomech", overrides=["env.num_envs=1", "terrain.mesh_type=plane"])
+    a = no_bio.cfg.actuator
+    assert (a.activation, a.hill, a.fatigue) == (False, False, False) and a.smoothing
+    no_growth = task_registry.make_env("go2_sata_no_growth", overrides=["env.num_envs=1", "terrain.mesh_type=plane"])
+    assert no_growth.G == 1.0 and no_growth.growth.tau_limit == 23.5
