@@ -18,6 +18,7 @@ if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
 
 import numpy as np
 import torch
+from rsl_rl.runners import OnPolicyRunner
 
 from legged_gym.envs import task_registry
 from legged_gym.scripts.deploy_mujoco import FallDetector, Summary, parse_command
@@ -46,8 +47,6 @@ def parse_args(argv=None):
 
 def load_policy(args, extra_overrides=()):
     """Env at deployment conditions and the inference policy of a checkpoint; ConfigError on mistakes."""
-    from rsl_rl.runners import OnPolicyRunner
-
     env_cfg = task_registry.get_env_cfg(args.task)
     train_cfg = task_registry.get_train_cfg(args.task)
     cli.apply_args(args, env_cfg, train_cfg)
