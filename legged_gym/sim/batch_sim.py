@@ -98,10 +98,9 @@ class BatchSim:
         self.ctrl = self.batch.bind("ctrl")
         self.sensordata = self.batch.bind("sensordata")
         self.qpos_adr = np.array([model.joint(n).qposadr[0] for n in joint_names])
-        self.dof_adr = np.array([model.joint(n).dofadr[0] for n in joint_names])
-        motor_joints = model.actuator_trnid[:, 0]
-        if not np.array_equal(motor_joints, [model.joint(n).id for n in joint_names]):
-            raise ConfigError("The MJCF's motors must drive the joints in the task's joint order.")
+        # the state is read as qpos[7:] / qvel[6:] in motor order: the free joint first, then the motors' joints
+        if not np.array_equal(self.qpos_adr, np.arange(7, 7 + len(joint_names))):
+            raise ConfigError("The MJCF must have a free joint first and its motors in kinematic-tree joint order.")
         self.torque_bound = model.actuator_ctrlrange[:, 1].copy()
         acc = model.sensor("imu_acc")
         self.acc_slice = slice(acc.adr[0], acc.adr[0] + 3)

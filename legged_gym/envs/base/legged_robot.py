@@ -91,7 +91,6 @@ class LeggedRobot:
         self.spawn_height = max(cfg.init_state.base_height, self._lowest_lying_height(model))
         self.env_origins = torch.from_numpy(self.terrain.spawn_origins(n, self.rng)).float()
         self.actions = torch.zeros(n, self.num_actions)
-        self.last_actions = torch.zeros_like(self.actions)
         self.commands = torch.zeros(n, 3)
         self.fixed_commands = None
         self.episode_length_buf = torch.zeros(n, dtype=torch.long)
@@ -220,7 +219,6 @@ class LeggedRobot:
         if len(env_ids):
             self._refresh_state()
         self.compute_observations()
-        self.last_actions = self.actions.clone()
         self.last_dof_vel = self.dof_vel.clone()
 
     def _step_log(self) -> dict:
@@ -311,7 +309,6 @@ class LeggedRobot:
         self.actuator.reset(env_ids, zeta0)
         self._resample_commands(env_ids)
         self.actions[env_ids] = 0.0
-        self.last_actions[env_ids] = 0.0
         self.last_dof_vel[env_ids] = 0.0
         self.episode_length_buf[env_ids] = 0
         self._reset_observation_state(env_ids)
