@@ -34,10 +34,14 @@ def motor_joints(spec: mujoco.MjSpec) -> list[str]:
     return [actuator.target for actuator in spec.actuators]
 
 
-def compile_spec(spec: mujoco.MjSpec, joint_ranges: dict[str, tuple[float, float]]) -> mujoco.MjModel:
-    """Apply the task's joint ranges and compile."""
+def set_joint_ranges(spec: mujoco.MjSpec, joint_ranges: dict[str, tuple[float, float]]) -> None:
     for name, limits in joint_ranges.items():
         spec.joint(name).range = list(limits)
+
+
+def compile_spec(spec: mujoco.MjSpec, joint_ranges: dict[str, tuple[float, float]]) -> mujoco.MjModel:
+    """Apply the task's joint ranges and compile."""
+    set_joint_ranges(spec, joint_ranges)
     try:
         return spec.compile()
     except Exception as err:

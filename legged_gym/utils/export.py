@@ -22,7 +22,7 @@ import torch
 from torch import nn
 
 from legged_gym.envs.go2.go2_sata import ACC_SCALE
-from legged_gym.sim.batch_sim import build_spec
+from legged_gym.sim.batch_sim import build_spec, set_joint_ranges
 from legged_gym.sim.terrain import Terrain, TerrainCfg
 
 OBS_LAYOUT = ["w", "g", "q - q_default", "qdot", "cmd", "tau", "zeta"]
@@ -95,7 +95,6 @@ def export_policy(actor, env, out_dir: Path) -> Path:
                       output_names=["action"], opset_version=18, dynamo=True, external_data=False, verbose=False)
     (out_dir / "deploy.json").write_text(json.dumps(spec, indent=2))
     scene = build_spec(env.cfg.asset.file, Terrain(TerrainCfg(mesh_type="plane"), None), env.cfg.sim.dt)
-    for name, (lo, hi) in env._joint_ranges(env.joint_names).items():
-        scene.joint(name).range = [lo, hi]
+    set_joint_ranges(scene, env._joint_ranges(env.joint_names))
     (out_dir / "scene.xml").write_text(scene.to_xml())
     return out_dir

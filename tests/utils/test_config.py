@@ -1,5 +1,3 @@
-from dataclasses import dataclass, field
-
 import pytest
 
 from legged_gym.envs.go2.go2_sata_config import Go2SataCfg
