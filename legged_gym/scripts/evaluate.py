@@ -1,6 +1,6 @@
 """Evaluation protocol: fixed seed, full capacity, estimated velocity, robots starting lying flat.
 
-    python legged_gym/scripts/evaluate.py --task=go2_sata [--load_run RUN | --policy <exported dir>]
+    python legged_gym/scripts/evaluate.py --task=go2_sata [--load_run RUN | --policy <exported dir> | --pretrained]
 
 For flat ground and the task's rough terrain, 64 robots per command for 10 s,
 commands one non-zero component at a time: vx in {0, 0.5, 1, 1.5} m/s, vy in
@@ -11,48 +11,27 @@ standing), time to stand up (base above 0.2 m; 10 s if never), mean |torque|.
 The last line is machine-readable; vx_err averages the four vx commands.
 """
 
-import json
 import sys
-from pathlib import Path
 
 import numpy as np
 import torch
 
-from legged_gym.envs import task_registry
 from legged_gym.scripts.deploy_mujoco import STAND_HEIGHT, FallDetector
-from legged_gym.scripts.play import DEPLOYMENT, load_policy
+from legged_gym.scripts.play import add_policy_args, load_exported, load_policy
 from legged_gym.scripts.train import LOG_ROOT
 from legged_gym.utils import cli
-from legged_gym.utils.config import ConfigError, apply_overrides
+from legged_gym.utils.config import ConfigError
 
 COMMANDS = [(0.0, 0, 0), (0.5, 0, 0), (1.0, 0, 0), (1.5, 0, 0), (0, -0.3, 0), (0, 0.3, 0), (0, 0, -1.0), (0, 0, 1.0)]
 SCORED_FRACTION = 0.8  # tracking is scored over the last 8 s of 10
 
 
-class ExportedPolicy:
-    """An export's TorchScript graph behind the actor's interface (observation TensorDict -> action)."""
-
-    def __init__(self, export_dir: Path):
-        if not (export_dir / "deploy.json").is_file():
-            raise ConfigError(f"{export_dir} has no deploy.json; export a policy with play.py first.")
-        self.spec = json.loads((export_dir / "deploy.json").read_text())
-        self.graph = torch.jit.load(str(export_dir / self.spec["policy"]["torchscript"]))
-
-    def __call__(self, obs):
-        return self.graph(obs["policy"][:, 3:], obs["estimator_history"])
-
-
 def make(args, terrain: str):
-    overrides = [f"env.num_envs={args.robots * len(COMMANDS)}", f"terrain.mesh_type={terrain}",
-                 "env.episode_length_s=1000"]
-    if args.policy:
-        policy = ExportedPolicy(Path(args.policy))
-        cfg = task_registry.get_env_cfg(policy.spec["task"] or args.task)
-        apply_overrides(cfg, [*DEPLOYMENT, *overrides, f"env.seed={args.seed or 1}"])
-        return task_registry.make_env(cfg.name, cfg), policy
     args.num_envs = args.robots * len(COMMANDS)
-    env, policy, _ = load_policy(args, overrides)
-    return env, policy
+    overrides = [f"terrain.mesh_type={terrain}", "env.episode_length_s=1000"]
+    if args.policy:
+        return load_exported(args, overrides)
+    return load_policy(args, overrides)[:2]
 
 
 def rollout(env, policy, robots: int, seconds: float) -> dict:
@@ -104,7 +83,7 @@ def report(results: dict) -> str:
 
 def main(argv=None) -> int:
     p = cli.parser(__doc__.split("\n")[0])
-    p.add_argument("--policy", help="an exported policy folder instead of a checkpoint")
+    add_policy_args(p)
     p.add_argument("--log_root", default=str(LOG_ROOT))
     p.add_argument("--robots", type=int, default=64, help="robots per command (protocol: 64)")
     p.add_argument("--seconds", type=float, default=10.0, help="seconds per command (protocol: 10)")

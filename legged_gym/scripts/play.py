@@ -1,12 +1,13 @@
 """Roll out a trained policy at full capacity; video, torque plot, viewer; export it for deployment.
 
-    python legged_gym/scripts/play.py --task=go2_sata [--load_run RUN] [--checkpoint N]
+    python legged_gym/scripts/play.py --task=go2_sata [--load_run RUN] [--checkpoint N | --policy DIR | --pretrained]
         [--num_envs 16] [--seconds 10] [--command 1.0,0,0] [--video out.mp4] [--plot out.png] [--viewer]
 
 Deployment conditions: G = 1 (tau_end, f_end, full-capacity rewards), the
 actor sees the estimated velocity, no pushes, no action/observation loss, no
 observation noise. The policy is exported to <run>/exported/ (see
-legged_gym/utils/export.py) and a summary table is printed.
+legged_gym/utils/export.py) and a summary table is printed. `--policy` plays an
+exported folder instead, `--pretrained` the policy shipped in resources/policies/go2_sata.
 """
 
 import os
@@ -25,7 +26,7 @@ from legged_gym.scripts.deploy_mujoco import FallDetector, Summary, parse_comman
 from legged_gym.scripts.train import LOG_ROOT
 from legged_gym.utils import cli
 from legged_gym.utils.config import ConfigError, apply_overrides, load_yaml
-from legged_gym.utils.export import export_policy
+from legged_gym.utils.export import PRETRAINED, ExportedPolicy, export_policy
 from legged_gym.utils.runs import find_checkpoint, load_checkpoint, resolve_device
 
 DEPLOYMENT = ["growth.fixed_G=1.0", "domain_rand.push_robots=false", "domain_rand.action_loss_prob=0",
@@ -41,8 +42,26 @@ def parse_args(argv=None):
     p.add_argument("--plot", help="write a PNG of one leg's actions, torques, joint velocities and fatigue")
     p.add_argument("--viewer", action="store_true", help="MuJoCo's interactive viewer (needs a display)")
     p.add_argument("--log_root", default=str(LOG_ROOT))
+    add_policy_args(p)
     p.set_defaults(num_envs=16)
     return p.parse_args(argv)
+
+
+def add_policy_args(p) -> None:
+    p.add_argument("--policy", help="an exported policy folder (with deploy.json) instead of a checkpoint")
+    p.add_argument("--pretrained", action="store_const", const=str(PRETRAINED), dest="policy",
+                   help="the policy shipped with the package (resources/policies/go2_sata)")
+
+
+def load_exported(args, extra_overrides=()):
+    """Env at deployment conditions and an exported policy (its task, unless --task says otherwise)."""
+    policy = ExportedPolicy(Path(args.policy))
+    task = policy.spec["task"] if args.task == "go2_sata" else args.task
+    env_cfg, train_cfg = task_registry.get_env_cfg(task), task_registry.get_train_cfg(task)
+    apply_overrides(env_cfg, DEPLOYMENT)
+    cli.apply_args(args, env_cfg, train_cfg)
+    apply_overrides(env_cfg, list(extra_overrides))
+    return task_registry.make_env(task, env_cfg), policy
 
 
 def load_policy(args, extra_overrides=()):
@@ -202,12 +221,15 @@ def main(argv=None) -> int:
     args = parse_args(argv)
     try:
         check_outputs(args)
-        env, policy, path = load_policy(args)
-        export_dir = export_policy(policy, env, path.parent / "exported")
+        if args.policy:
+            env, policy = load_exported(args)
+            print(f"Loaded the exported policy in {args.policy}")
+        else:
+            env, policy, path = load_policy(args)
+            print(f"Loaded {path}; exported to {export_policy(policy, env, path.parent / 'exported')}")
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
-    print(f"Loaded {path}; exported to {export_dir}")
     summary, trace = Summary(robots=env.num_envs, seconds=args.seconds), {}
     video = VideoRecorder(env, args.video, args.seconds) if args.video else None
     viewer = Viewer(env, args) if args.viewer else None

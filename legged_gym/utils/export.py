@@ -24,6 +24,9 @@ from torch import nn
 from legged_gym.envs.go2.go2_sata import ACC_SCALE
 from legged_gym.sim.batch_sim import build_spec, set_joint_ranges
 from legged_gym.sim.terrain import Terrain, TerrainCfg
+from legged_gym.utils.config import ConfigError
+
+PRETRAINED = Path(__file__).resolve().parents[2] / "resources" / "policies" / "go2_sata"
 
 OBS_LAYOUT = ["w", "g", "q - q_default", "qdot", "cmd", "tau", "zeta"]
 HISTORY_FRAME = ["q - q_default", "qdot", "acc", "w", "g"]
@@ -44,6 +47,28 @@ class DeployPolicy(nn.Module):
         v = self.estimator(history) * self.velocity_scale
         x = self.obs_normalizer(torch.cat([v, obs], dim=-1))
         return self.deterministic_output(self.mlp(x))
+
+    @torch.jit.export
+    def estimate_velocity(self, history: torch.Tensor) -> torch.Tensor:
+        """The estimator's base velocity [m/s], for logging beside the simulator's."""
+        return self.estimator(history)
+
+
+class ExportedPolicy:
+    """An export's TorchScript graph behind the actor's interface (observation TensorDict -> action)."""
+
+    def __init__(self, export_dir: Path):
+        export_dir = Path(export_dir)
+        if not (export_dir / "deploy.json").is_file():
+            raise ConfigError(f"{export_dir} has no deploy.json; export a policy with play.py first.")
+        self.spec = json.loads((export_dir / "deploy.json").read_text())
+        self.graph = torch.jit.load(str(export_dir / self.spec["policy"]["torchscript"]))
+
+    def __call__(self, obs) -> torch.Tensor:
+        return self.graph(obs["policy"][:, 3:], obs["estimator_history"])
+
+    def estimate_velocity(self, history: torch.Tensor) -> torch.Tensor:
+        return self.graph.estimate_velocity(history)
 
 
 def deploy_spec(env) -> dict:

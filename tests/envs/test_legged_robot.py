@@ -57,6 +57,16 @@ def test_reset_pose_lies_flat_with_scaled_default_joints(make_env):
     assert 0.10 <= env.spawn_height < 0.2
 
 
+def test_standing_fraction_spawns_that_share_standing_above_the_ground(make_env):
+    env = make_env("init_state.standing_fraction=0.5", num_envs=256)
+    standing = env.base_pos[:, 2] > env.spawn_height + 0.05
+    assert 0.35 < standing.float().mean() < 0.65
+    assert torch.allclose(env.base_pos[standing, 2], torch.full((int(standing.sum()),), env.stand_height))
+    ratio = env.dof_pos[standing] / env.stand_dof_pos
+    assert (ratio >= 0.95 - 1e-6).all() and (ratio <= 1.05 + 1e-6).all()
+    assert 0.3 < env.stand_height < 0.4  # feet on the ground, legs at thigh 0.8 / calf -1.5
+
+
 def test_initial_fatigue_and_commands_follow_growth(make_env):
     env = make_env("growth.fixed_G=0.5", num_envs=256)
     assert env.actuator.zeta.max() <= 0.2 * 0.5 and env.actuator.zeta.max() > 0.05
@@ -101,11 +111,25 @@ def test_flipped_robot_terminates_without_time_out(make_env):
     assert extras["episode"]["termination_flipped"] == 1.0
 
 
-def test_joint_beyond_limit_terminates(make_env):
-    env = make_env(num_envs=2)
+def test_joint_beyond_limit_terminates_at_once_without_hold(make_env):
+    env = make_env("asset.termination_hold_s=0", num_envs=2)
     env.sim.qpos[1, 7] = 1.0472 + 0.2  # FL hip well past SATA's limit
     _, _, dones, _ = env.step(torch.zeros(2, 12))
     assert dones.tolist() == [False, True]
+
+
+def test_joint_held_beyond_limit_terminates_after_the_hold_but_an_impact_does_not(make_env):
+    env = make_env("growth.fixed_G=1.0", "domain_rand.push_robots=false", num_envs=2)  # 200 Hz: dt 0.005
+    hold_steps = round(env.cfg.asset.termination_hold_s / 0.005)
+    env.sim.qpos[0, 7] = 1.0472 + 0.2  # an overshoot the limit then undoes
+    for step in range(hold_steps + 5):
+        env.sim.qpos[1, 7] = 1.0472 + 0.2  # forced through the limit on every step
+        _, _, dones, _ = env.step(torch.zeros(2, 12))
+        assert not dones[0]
+        assert dones[1] == (step == hold_steps - 1)
+        if dones[1]:
+            break
+    assert dones[1]
 
 
 def test_time_out_is_reported_for_bootstrapping(make_env):

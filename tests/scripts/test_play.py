@@ -1,4 +1,4 @@
-"""play.py, the export and the standalone deploy loop, on a policy trained for two iterations."""
+"""play.py, the export, the standalone deploy loop and the curves plot, on a policy trained for two iterations."""
 
 import json
 
@@ -75,6 +75,23 @@ def test_deploy_loop_agrees_with_play(log_root):
     assert summary.figures()["tau_mean"] == pytest.approx(deployed.figures()["tau_mean"], rel=0.5)
 
 
+def test_playing_an_export_matches_playing_its_checkpoint(log_root):
+    def figures(args):
+        args = play.parse_args(play_args(log_root, "--command", "1.0,0,0", "--num_envs", "1", "--seconds", "1",
+                                         "--set", "terrain.mesh_type=plane",
+                                         *args))
+        env, policy = play.load_exported(args) if args.policy else play.load_policy(args)[:2]
+        summary = deploy_mujoco.Summary(robots=1, seconds=1.0)
+        play.run(env, policy, args, summary, {})
+        return summary.figures()
+    args = play.parse_args(play_args(log_root))
+    env, policy, path = play.load_policy(args)
+    export_dir = play.export_policy(policy, env, path.parent / "exported")
+    from_checkpoint, from_export = figures([]), figures(["--policy", str(export_dir)])
+    assert from_export["vel"][0] == pytest.approx(from_checkpoint["vel"][0], abs=1e-3)
+    assert from_export["tau_mean"] == pytest.approx(from_checkpoint["tau_mean"], rel=1e-3)
+
+
 def test_no_runs_is_a_clear_error(tmp_path, capsys):
     assert play.main(["--task", "go2_sata", "--log_root", str(tmp_path)]) == 2
     assert "No run with checkpoints" in capsys.readouterr().err
@@ -120,3 +137,13 @@ def test_evaluate_without_export_is_a_clear_error(tmp_path, capsys):
     from legged_gym.scripts import evaluate
     assert evaluate.main(["--policy", str(tmp_path)]) == 2
     assert "no deploy.json" in capsys.readouterr().err
+
+
+def test_learning_curves_png_from_a_run(log_root, tmp_path, capsys):
+    from legged_gym.scripts import plot_curves
+    (run_dir,) = (log_root / "go2_sata").iterdir()
+    out = tmp_path / "curves.png"
+    assert plot_curves.main([str(run_dir), "--out", str(out)]) == 0
+    assert out.stat().st_size > 10_000
+    assert plot_curves.main([str(tmp_path), "--out", str(out)]) == 2
+    assert "no TensorBoard events" in capsys.readouterr().err

@@ -72,7 +72,8 @@ class LeggedRobot:
         """Hard joint limits the task imposes, by joint name."""
         raise NotImplementedError
 
-    def _default_joint_pos(self, joint_names: list[str]) -> torch.Tensor:
+    def _default_joint_pos(self, joint_names: list[str], standing: bool = False) -> torch.Tensor:
+        """The lying reset pose (the observation's reference), or the standing one."""
         raise NotImplementedError
 
     def compute_observations(self) -> None:
@@ -88,7 +89,9 @@ class LeggedRobot:
         mid, half = (lo + hi) / 2, (hi - lo) / 2 * cfg.asset.soft_limit_fraction
         self.soft_dof_limits = torch.stack([mid - half, mid + half], 1)
         self.default_dof_pos = self._default_joint_pos(self.joint_names)
-        self.spawn_height = max(cfg.init_state.base_height, self._lowest_lying_height(model))
+        self.spawn_height = max(cfg.init_state.base_height, self._lowest_height(model, self.default_dof_pos))
+        self.stand_dof_pos = self._default_joint_pos(self.joint_names, standing=True)
+        self.stand_height = self._lowest_height(model, self.stand_dof_pos)
         self.env_origins = torch.from_numpy(self.terrain.spawn_origins(n, self.rng)).float()
         self.actions = torch.zeros(n, self.num_actions)
         self.commands = torch.zeros(n, 3)
@@ -100,12 +103,13 @@ class LeggedRobot:
         self._push_timer = 0.0
         self.diverged_count = 0
         self.diverged = torch.zeros(n, dtype=torch.bool)
+        self.beyond_time = torch.zeros(n)  # [s] a joint has been beyond its limit + margin
         self.termination_flags = {}
         self.extras = {}
         self._refresh_state()
         self.last_dof_vel = torch.zeros_like(self.dof_vel)
 
-    def _lowest_lying_height(self, model: mujoco.MjModel) -> float:
+    def _lowest_height(self, model: mujoco.MjModel, pose: torch.Tensor) -> float:
         """Lowest base height at which no collision geom is below the ground, over the reset-pose spread."""
         data = mujoco.MjData(model)
         collision = [g for g in range(model.ngeom) if model.geom(g).name.endswith("_collision")]
@@ -113,7 +117,7 @@ class LeggedRobot:
         lowest = 0.0
         for scale in self.cfg.init_state.joint_scale_range:
             data.qpos[:] = model.qpos0
-            data.qpos[self.sim.qpos_adr] = self.default_dof_pos.numpy() * scale
+            data.qpos[self.sim.qpos_adr] = pose.numpy() * scale
             data.qpos[2] = 0.0
             mujoco.mj_kinematics(model, data)
             for g in collision:
@@ -272,7 +276,9 @@ class LeggedRobot:
     def check_termination(self) -> None:
         margin = self.cfg.asset.termination_margin
         flipped = self.projected_gravity[:, 2] > 0
-        beyond = ((self.dof_pos < self.dof_limits[:, 0] - margin) | (self.dof_pos > self.dof_limits[:, 1] + margin)).any(1)
+        outside = ((self.dof_pos < self.dof_limits[:, 0] - margin) | (self.dof_pos > self.dof_limits[:, 1] + margin)).any(1)
+        self.beyond_time = torch.where(outside, self.beyond_time + self.step_dt, 0.0)
+        beyond = outside & (self.beyond_time >= self.cfg.asset.termination_hold_s - 1e-6)
         self.time_out_buf = self.episode_length_buf >= self.max_episode_length
         self.termination_flags = {"flipped": flipped, "joint_limit": beyond, "diverged": self.diverged,
                                   "time_out": self.time_out_buf}
@@ -287,7 +293,8 @@ class LeggedRobot:
 
     # ----- resets -----------------------------------------------------------------------------
     def reset_idx(self, env_ids: torch.Tensor) -> None:
-        """Reset environments `env_ids`: lying pose, fresh actuator state, commands; log their episodes."""
+        """Reset environments `env_ids`: lying pose (or standing, for `standing_fraction` of them), fresh
+        actuator state, commands; log their episodes."""
         if len(env_ids) == 0:
             return
         self._log_episodes(env_ids)
@@ -298,12 +305,13 @@ class LeggedRobot:
         origins = self.env_origins[env_ids]
         quat = torch.tensor([[1.0, 0.0, 0.0, 0.0]]).expand(n, 4)
         ground = self._terrain_under(torch.cat([origins, torch.zeros(n, 1)], 1), quat).amax(1)
+        standing = (torch.rand(n, generator=self.gen) < ip.standing_fraction).unsqueeze(1)
         qpos[:, 0:2] = origins.numpy()
-        qpos[:, 2] = (ground + self.spawn_height).numpy()
+        qpos[:, 2] = (ground + torch.where(standing[:, 0], self.stand_height, self.spawn_height)).numpy()
         qpos[:, 3] = 1.0
         scale = ip.joint_scale_range[0] + torch.rand(n, self.num_actions, generator=self.gen) * (
             ip.joint_scale_range[1] - ip.joint_scale_range[0])
-        qpos[:, 7:] = (self.default_dof_pos * scale).numpy()
+        qpos[:, 7:] = (torch.where(standing, self.stand_dof_pos, self.default_dof_pos) * scale).numpy()
         self.sim.reset(ids, qpos, np.zeros((n, self.sim.model.nv)))
         zeta0 = torch.rand(n, self.num_actions, generator=self.gen) * self.cfg.domain_rand.init_fatigue * self.G
         self.actuator.reset(env_ids, zeta0)
@@ -311,6 +319,7 @@ class LeggedRobot:
         self.actions[env_ids] = 0.0
         self.last_dof_vel[env_ids] = 0.0
         self.episode_length_buf[env_ids] = 0
+        self.beyond_time[env_ids] = 0.0
         self._reset_observation_state(env_ids)
 
     def _reset_observation_state(self, env_ids: torch.Tensor) -> None:

@@ -38,7 +38,11 @@ class AssetCfg:
     front_thigh_range: tuple[float, float] = (0.0, 1.5)
     rear_thigh_range: tuple[float, float] = (0.0, 2.0)
     calf_range: tuple[float, float] = (-2.7227, -0.83776)
-    termination_margin: float = 0.05  # [rad] beyond a limit ends the episode
+    termination_margin: float = 0.05  # [rad] beyond a limit ends the episode...
+    # ...once held there this long [s]. MuJoCo resolves a limit impact over a few substeps (a joint at
+    # 25-30 rad/s overshoots its stop by up to 0.3 rad for up to 7 substeps, measured), where Isaac Gym's
+    # limits barely yield; counting the overshoot ended 90% of episodes. 0: terminate at once.
+    termination_hold_s: float = 0.05
     soft_limit_fraction: float = 0.9  # soft limits: this share of the range about its middle
 
 
@@ -49,6 +53,11 @@ class InitStateCfg:
     thigh: float = 1.45
     calf: float = -2.5
     joint_scale_range: tuple[float, float] = (0.95, 1.05)  # reset joints = default x U(range)
+    # share of resets standing instead of lying (paper: 0, every reset lying flat); an exploration aid
+    # for small sample budgets: standing robots show the learner what walking pays
+    standing_fraction: float = 0.0
+    stand_thigh: float = 0.8  # [rad] standing pose (hips as above)
+    stand_calf: float = -1.5
 
 
 @dataclass

@@ -30,12 +30,13 @@ class Go2Sata(LeggedRobot):
             return a.calf_range
         return {name: limits(name) for name in joint_names}
 
-    def _default_joint_pos(self, joint_names):
+    def _default_joint_pos(self, joint_names, standing: bool = False):
         ip = self.cfg.init_state
+        thigh, calf = (ip.stand_thigh, ip.stand_calf) if standing else (ip.thigh, ip.calf)
         def default(name):
             if "hip" in name:
                 return ip.hip if name[1] == "L" else -ip.hip
-            return ip.thigh if "thigh" in name else ip.calf
+            return thigh if "thigh" in name else calf
         return torch.tensor([default(n) for n in joint_names])
 
     # ----- observations -------------------------------------------------------------------------
