@@ -1,6 +1,6 @@
 """Evaluation protocol: fixed seed, full capacity, estimated velocity, robots starting lying flat.
 
-    python legged_gym/scripts/evaluate.py --task=go2_sata [--load_run RUN | --policy <exported dir> | --pretrained]
+    python legged_gym/scripts/evaluate.py --task=go2_sata [--load_run RUN | --policy <exported dir>]
 
 For flat ground and the task's rough terrain, 64 robots per command for 10 s,
 commands one non-zero component at a time: vx in {0, 0.5, 1, 1.5} m/s, vy in

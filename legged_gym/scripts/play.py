@@ -1,13 +1,13 @@
 """Roll out a trained policy at full capacity; video, torque plot, viewer; export it for deployment.
 
-    python legged_gym/scripts/play.py --task=go2_sata [--load_run RUN] [--checkpoint N | --policy DIR | --pretrained]
+    python legged_gym/scripts/play.py --task=go2_sata [--load_run RUN] [--checkpoint N | --policy DIR]
         [--num_envs 16] [--seconds 10] [--command 1.0,0,0] [--video out.mp4] [--plot out.png] [--viewer]
 
 Deployment conditions: G = 1 (tau_end, f_end, full-capacity rewards), the
 actor sees the estimated velocity, no pushes, no action/observation loss, no
 observation noise. The policy is exported to <run>/exported/ (see
 legged_gym/utils/export.py) and a summary table is printed. `--policy` plays an
-exported folder instead, `--pretrained` the policy shipped in resources/policies/go2_sata.
+exported folder instead of a checkpoint.
 """
 
 import os
@@ -26,7 +26,7 @@ from legged_gym.scripts.deploy_mujoco import FallDetector, Summary, parse_comman
 from legged_gym.scripts.train import LOG_ROOT
 from legged_gym.utils import cli
 from legged_gym.utils.config import ConfigError, apply_overrides, load_yaml
-from legged_gym.utils.export import PRETRAINED, ExportedPolicy, export_policy
+from legged_gym.utils.export import ExportedPolicy, export_policy
 from legged_gym.utils.runs import find_checkpoint, load_checkpoint, resolve_device
 
 DEPLOYMENT = ["growth.fixed_G=1.0", "domain_rand.push_robots=false", "domain_rand.action_loss_prob=0",
@@ -49,8 +49,6 @@ def parse_args(argv=None):
 
 def add_policy_args(p) -> None:
     p.add_argument("--policy", help="an exported policy folder (with deploy.json) instead of a checkpoint")
-    p.add_argument("--pretrained", action="store_const", const=str(PRETRAINED), dest="policy",
-                   help="the policy shipped with the package (resources/policies/go2_sata)")
 
 
 def load_exported(args, extra_overrides=()):

@@ -26,8 +26,6 @@ from legged_gym.sim.batch_sim import build_spec, set_joint_ranges
 from legged_gym.sim.terrain import Terrain, TerrainCfg
 from legged_gym.utils.config import ConfigError
 
-PRETRAINED = Path(__file__).resolve().parents[2] / "resources" / "policies" / "go2_sata"
-
 OBS_LAYOUT = ["w", "g", "q - q_default", "qdot", "cmd", "tau", "zeta"]
 HISTORY_FRAME = ["q - q_default", "qdot", "acc", "w", "g"]
 
