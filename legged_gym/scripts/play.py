@@ -52,9 +52,9 @@ def add_policy_args(p) -> None:
 
 
 def load_exported(args, extra_overrides=()):
-    """Env at deployment conditions and an exported policy (its task, unless --task says otherwise)."""
+    """Env at deployment conditions and an exported policy, on the task it was exported from."""
     policy = ExportedPolicy(Path(args.policy))
-    task = policy.spec["task"] if args.task == "go2_sata" else args.task
+    task = policy.spec["task"] or args.task
     env_cfg, train_cfg = task_registry.get_env_cfg(task), task_registry.get_train_cfg(task)
     apply_overrides(env_cfg, DEPLOYMENT)
     cli.apply_args(args, env_cfg, train_cfg)
