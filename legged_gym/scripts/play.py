@@ -56,10 +56,15 @@ def load_exported(args, extra_overrides=()):
     policy = ExportedPolicy(Path(args.policy))
     task = policy.spec["task"] or args.task
     env_cfg, train_cfg = task_registry.get_env_cfg(task), task_registry.get_train_cfg(task)
+    deployment_overrides(args, env_cfg, train_cfg, extra_overrides)
+    return task_registry.make_env(task, env_cfg), policy
+
+
+def deployment_overrides(args, env_cfg, train_cfg, extra_overrides) -> None:
+    """Deployment conditions, then the command line, then the caller's overrides: the later wins."""
     apply_overrides(env_cfg, DEPLOYMENT)
     cli.apply_args(args, env_cfg, train_cfg)
     apply_overrides(env_cfg, list(extra_overrides))
-    return task_registry.make_env(task, env_cfg), policy
 
 
 def load_policy(args, extra_overrides=()):
@@ -71,9 +76,7 @@ def load_policy(args, extra_overrides=()):
     for cfg, name in ((env_cfg, "env.yaml"), (train_cfg, "train.yaml")):
         if (path.parent / name).is_file():
             load_yaml(cfg, path.parent / name)
-    apply_overrides(env_cfg, DEPLOYMENT)
-    cli.apply_args(args, env_cfg, train_cfg)  # the command line wins over the run's and deployment's settings
-    apply_overrides(env_cfg, list(extra_overrides))
+    deployment_overrides(args, env_cfg, train_cfg, extra_overrides)  # ...over the run's own settings
     device = resolve_device(args.rl_device)
     env = task_registry.make_env(args.task, env_cfg, device=device)
     runner = OnPolicyRunner(env, train_cfg.to_rsl_rl(env_cfg.obs_scales.lin_vel, "estimate"), None, device)

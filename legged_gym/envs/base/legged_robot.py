@@ -103,7 +103,9 @@ class LeggedRobot:
         self._push_timer = 0.0
         self.diverged_count = 0
         self.diverged = torch.zeros(n, dtype=torch.bool)
-        self.beyond_time = torch.zeros(n)  # [s] a joint has been beyond its limit + margin
+        # physics substeps a joint has been beyond its limit + margin, and how many end the episode
+        self.beyond_substeps = torch.zeros(n, dtype=torch.long)
+        self.hold_substeps = round(cfg.asset.termination_hold_s / cfg.sim.dt)
         self.termination_flags = {}
         self.extras = {}
         self._refresh_state()
@@ -277,8 +279,9 @@ class LeggedRobot:
         margin = self.cfg.asset.termination_margin
         flipped = self.projected_gravity[:, 2] > 0
         outside = ((self.dof_pos < self.dof_limits[:, 0] - margin) | (self.dof_pos > self.dof_limits[:, 1] + margin)).any(1)
-        self.beyond_time = torch.where(outside, self.beyond_time + self.step_dt, 0.0)
-        beyond = outside & (self.beyond_time >= self.cfg.asset.termination_hold_s - 1e-6)
+        substeps = round(self.step_dt / self.cfg.sim.dt)
+        self.beyond_substeps = torch.where(outside, self.beyond_substeps + substeps, 0)
+        beyond = outside & (self.beyond_substeps >= self.hold_substeps)
         self.time_out_buf = self.episode_length_buf >= self.max_episode_length
         self.termination_flags = {"flipped": flipped, "joint_limit": beyond, "diverged": self.diverged,
                                   "time_out": self.time_out_buf}
@@ -319,7 +322,7 @@ class LeggedRobot:
         self.actions[env_ids] = 0.0
         self.last_dof_vel[env_ids] = 0.0
         self.episode_length_buf[env_ids] = 0
-        self.beyond_time[env_ids] = 0.0
+        self.beyond_substeps[env_ids] = 0
         self._reset_observation_state(env_ids)
 
     def _reset_observation_state(self, env_ids: torch.Tensor) -> None:

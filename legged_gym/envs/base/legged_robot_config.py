@@ -41,7 +41,7 @@ class AssetCfg:
     termination_margin: float = 0.05  # [rad] beyond a limit ends the episode...
     # ...once held there this long [s]. MuJoCo resolves a limit impact over a few substeps (a joint at
     # 25-30 rad/s overshoots its stop by up to 0.3 rad for up to 7 substeps, measured), where Isaac Gym's
-    # limits barely yield; counting the overshoot ended 90% of episodes. 0: terminate at once.
+    # limits barely yield; counting the overshoot ended 73-90% of episodes. 0: terminate at once.
     termination_hold_s: float = 0.05
     soft_limit_fraction: float = 0.9  # soft limits: this share of the range about its middle
 
