@@ -1,4 +1,4 @@
-"""Learning curves of a training run as one PNG: mean reward, tracking reward, growth G(t), standing.
+"""Learning curves of a training run as one PNG: mean reward, tracking reward, G(t), base height, standing.
 
     python legged_gym/scripts/plot_curves.py logs/go2_sata/<run> --out docs/training_curves.png
 
@@ -10,8 +10,9 @@ import sys
 from pathlib import Path
 
 PANELS = [("Train/mean_reward", "mean episode reward"),
-          ("Episode/rew_tracking_x", "tracking-x reward per episode"),
+          ("Episode/rew_tracking_x", "tracking-x reward per second of episode"),
           ("Growth/G", "growth G(t)"),
+          ("Metrics/base_height", "mean base height above terrain [m]"),
           ("Metrics/standing_fraction", "fraction of robots standing (base > 0.2 m)")]
 
 
