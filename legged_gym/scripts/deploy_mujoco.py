@@ -1,6 +1,7 @@
 """Standalone sim-to-sim check: run an exported policy in plain MuJoCo.
 
     python legged_gym/scripts/deploy_mujoco.py --policy logs/<experiment>/<run>/exported --command 1.0,0,0
+    python legged_gym/scripts/deploy_mujoco.py --pretrained          # the shipped go2_sata policy
 
 Uses only numpy, mujoco and the TorchScript file of the export; everything it
 needs (observation layout and scales, the biomechanical model's constants,
@@ -19,6 +20,9 @@ from pathlib import Path
 import mujoco
 import numpy as np
 import torch
+
+from legged_gym.utils.config import ConfigError
+from legged_gym.utils.runs import pretrained_policy_dir
 
 FALL_HEIGHT, FALL_SECONDS, STAND_HEIGHT = 0.12, 1.0, 0.2  # [m], [s], [m]
 SETTLE_SECONDS = 0.5  # the spawn drop: heights before this do not count as standing
@@ -187,11 +191,18 @@ def parse_command(text: str) -> list[float]:
 
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--policy", required=True, help="an exported policy folder (with deploy.json)")
+    source = p.add_mutually_exclusive_group(required=True)
+    source.add_argument("--policy", help="an exported policy folder (with deploy.json)")
+    source.add_argument("--pretrained", metavar="TASK", nargs="?", const="go2_sata",
+                        help="the policy shipped for TASK (default go2_sata) in resources/policies/")
     p.add_argument("--command", type=parse_command, default=[1.0, 0.0, 0.0], help="vx,vy,yaw (default 1,0,0)")
     p.add_argument("--seconds", type=float, default=10.0)
     args = p.parse_args(argv)
-    export_dir = Path(args.policy)
+    try:
+        export_dir = pretrained_policy_dir(args.pretrained) if args.pretrained else Path(args.policy)
+    except ConfigError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
     if not (export_dir / "deploy.json").is_file():
         print(f"error: {export_dir} has no deploy.json; export one with play.py first.", file=sys.stderr)
         return 2

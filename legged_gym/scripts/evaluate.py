@@ -1,6 +1,6 @@
 """Evaluation protocol: fixed seed, full capacity, estimated velocity, robots starting lying flat.
 
-    python legged_gym/scripts/evaluate.py --task=go2_sata [--load_run RUN | --policy <exported dir>]
+    python legged_gym/scripts/evaluate.py --task=go2_sata [--load_run RUN | --policy <exported dir> | --pretrained]
 
 For flat ground and the task's rough terrain, 64 robots per command for 10 s,
 commands one non-zero component at a time: vx in {0, 0.5, 1, 1.5} m/s, vy in
@@ -17,7 +17,7 @@ import numpy as np
 import torch
 
 from legged_gym.scripts.deploy_mujoco import STAND_HEIGHT, FallDetector
-from legged_gym.scripts.play import add_policy_args, load_exported, load_policy
+from legged_gym.scripts.play import add_policy_args, load_exported, load_policy, uses_export
 from legged_gym.scripts.train import LOG_ROOT
 from legged_gym.utils import cli
 from legged_gym.utils.config import ConfigError
@@ -29,7 +29,7 @@ SCORED_FRACTION = 0.8  # tracking is scored over the last 8 s of 10
 def make(args, terrain: str):
     args.num_envs = args.robots * len(COMMANDS)
     overrides = [f"terrain.mesh_type={terrain}", "env.episode_length_s=1000"]
-    if args.policy:
+    if uses_export(args):
         return load_exported(args, overrides)
     return load_policy(args, overrides)[:2]
 

@@ -1,13 +1,14 @@
 """Roll out a trained policy at full capacity; video, torque plot, viewer; export it for deployment.
 
-    python legged_gym/scripts/play.py --task=go2_sata [--load_run RUN] [--checkpoint N | --policy DIR]
+    python legged_gym/scripts/play.py --task=go2_sata [--load_run RUN] [--checkpoint N | --policy DIR | --pretrained]
         [--num_envs 16] [--seconds 10] [--command 1.0,0,0] [--video out.mp4] [--plot out.png] [--viewer]
 
 Deployment conditions: G = 1 (tau_end, f_end, full-capacity rewards), the
 actor sees the estimated velocity, no pushes, no action/observation loss, no
 observation noise. The policy is exported to <run>/exported/ (see
 legged_gym/utils/export.py) and a summary table is printed. `--policy` plays an
-exported folder instead of a checkpoint.
+exported folder instead of a checkpoint, `--pretrained` the one shipped in
+resources/policies/<task>/.
 """
 
 import os
@@ -27,7 +28,7 @@ from legged_gym.scripts.train import LOG_ROOT
 from legged_gym.utils import cli
 from legged_gym.utils.config import ConfigError, apply_overrides, load_yaml
 from legged_gym.utils.export import ExportedPolicy, export_policy
-from legged_gym.utils.runs import find_checkpoint, load_checkpoint, resolve_device
+from legged_gym.utils.runs import find_checkpoint, load_checkpoint, pretrained_policy_dir, resolve_device
 
 DEPLOYMENT = ["growth.fixed_G=1.0", "domain_rand.push_robots=false", "domain_rand.action_loss_prob=0",
               "domain_rand.obs_loss_prob=0", "noise.add_noise=false"]
@@ -49,6 +50,17 @@ def parse_args(argv=None):
 
 def add_policy_args(p) -> None:
     p.add_argument("--policy", help="an exported policy folder (with deploy.json) instead of a checkpoint")
+    p.add_argument("--pretrained", action="store_true",
+                   help="the policy shipped with the package, resources/policies/<task>/")
+
+
+def uses_export(args) -> bool:
+    """Whether the policy comes from an export (--policy or --pretrained); resolves --pretrained to its folder."""
+    if args.pretrained:
+        if args.policy or args.load_run:
+            raise ConfigError("--pretrained plays the shipped policy; drop --policy / --load_run, or drop --pretrained.")
+        args.policy = str(pretrained_policy_dir(args.task))
+    return bool(args.policy)
 
 
 def load_exported(args, extra_overrides=()):
@@ -222,7 +234,7 @@ def main(argv=None) -> int:
     args = parse_args(argv)
     try:
         check_outputs(args)
-        if args.policy:
+        if uses_export(args):
             env, policy = load_exported(args)
             print(f"Loaded the exported policy in {args.policy}")
         else:

@@ -1,4 +1,4 @@
-"""Run directories, checkpoint lookup and device checks, with errors that name the fix."""
+"""Run directories, checkpoint and shipped-policy lookup, device checks, with errors that name the fix."""
 
 import pickle
 import re
@@ -8,9 +8,11 @@ from typing import Optional
 
 import torch
 
+from legged_gym import LEGGED_GYM_ROOT_DIR
 from legged_gym.utils.config import ConfigError
 
 _MODEL = re.compile(r"model_(\d+)\.pt$")
+PRETRAINED_ROOT = Path(LEGGED_GYM_ROOT_DIR) / "resources" / "policies"
 
 
 def new_run_dir(root: Path, experiment: str, run_name: str) -> Path:
@@ -85,3 +87,13 @@ def load_checkpoint(runner, path: Path) -> None:
         raise
     except (EOFError, OSError, KeyError, pickle.UnpicklingError) as err:
         raise ConfigError(f"Cannot read checkpoint {path} ({err}). Pick another with --checkpoint.") from None
+
+
+def pretrained_policy_dir(task: str) -> Path:
+    """The shipped export of a task; ConfigError naming the alternatives when there is none."""
+    path = PRETRAINED_ROOT / task
+    if not (path / "deploy.json").is_file():
+        shipped = sorted(d.name for d in PRETRAINED_ROOT.glob("*") if (d / "deploy.json").is_file())
+        raise ConfigError(f"No pretrained policy is shipped for task '{task}' (shipped: {', '.join(shipped) or 'none'}); "
+                          "train one with train.py and play it with --load_run, or pass --policy <exported dir>.")
+    return path
