@@ -147,3 +147,11 @@ def test_learning_curves_png_from_a_run(log_root, tmp_path, capsys):
     assert out.stat().st_size > 10_000
     assert plot_curves.main([str(tmp_path), "--out", str(out)]) == 2
     assert "no TensorBoard events" in capsys.readouterr().err
+
+
+def test_learning_curves_join_a_resumed_run_without_repeating_iterations(log_root):
+    from legged_gym.scripts import plot_curves
+    (run_dir,) = (log_root / "go2_sata").iterdir()
+    once, twice = plot_curves.read_scalars([run_dir]), plot_curves.read_scalars([run_dir, run_dir])
+    assert once["Growth/G"][0] == [0, 1]
+    assert twice == once
