@@ -17,7 +17,7 @@ import numpy as np
 import torch
 
 from legged_gym.scripts.deploy_mujoco import STAND_HEIGHT, FallDetector
-from legged_gym.scripts.play import add_policy_args, load_exported, load_policy, uses_export
+from legged_gym.scripts.play import add_policy_args, load_exported, load_policy, resolve_pretrained
 from legged_gym.scripts.train import LOG_ROOT
 from legged_gym.utils import cli
 from legged_gym.utils.config import ConfigError
@@ -29,7 +29,7 @@ SCORED_FRACTION = 0.8  # tracking is scored over the last 8 s of 10
 def make(args, terrain: str):
     args.num_envs = args.robots * len(COMMANDS)
     overrides = [f"terrain.mesh_type={terrain}", "env.episode_length_s=1000"]
-    if uses_export(args):
+    if args.policy:
         return load_exported(args, overrides)
     return load_policy(args, overrides)[:2]
 
@@ -91,6 +91,7 @@ def main(argv=None) -> int:
     if args.seed is None:
         args.seed = 1
     try:
+        resolve_pretrained(args)
         results = {}
         for name, terrain in (("flat", "plane"), ("rough", "heightfield")):
             env, policy = make(args, terrain)

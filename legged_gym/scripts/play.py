@@ -54,13 +54,12 @@ def add_policy_args(p) -> None:
                    help="the policy shipped with the package, resources/policies/<task>/")
 
 
-def uses_export(args) -> bool:
-    """Whether the policy comes from an export (--policy or --pretrained); resolves --pretrained to its folder."""
+def resolve_pretrained(args) -> None:
+    """--pretrained is --policy with the shipped export of the task."""
     if args.pretrained:
         if args.policy or args.load_run:
             raise ConfigError("--pretrained plays the shipped policy; drop --policy / --load_run, or drop --pretrained.")
-        args.policy = str(pretrained_policy_dir(args.task))
-    return bool(args.policy)
+        args.policy, args.pretrained = str(pretrained_policy_dir(args.task)), False
 
 
 def load_exported(args, extra_overrides=()):
@@ -234,7 +233,8 @@ def main(argv=None) -> int:
     args = parse_args(argv)
     try:
         check_outputs(args)
-        if uses_export(args):
+        resolve_pretrained(args)
+        if args.policy:
             env, policy = load_exported(args)
             print(f"Loaded the exported policy in {args.policy}")
         else:

@@ -1,0 +1,46 @@
+"""The policy shipped in resources/policies/go2_sata/: it loads through --pretrained, stands up and walks."""
+
+from legged_gym.scripts import deploy_mujoco, evaluate, play
+from legged_gym.utils.runs import PRETRAINED_ROOT
+
+SECONDS = 4.0
+
+
+def rollout(*extra):
+    args = play.parse_args(["--pretrained", "--num_envs", "8", "--sim_threads", "1", "--command", "1.0,0,0",
+                            "--seconds", str(SECONDS), "--set", "terrain.mesh_type=plane", *extra])
+    play.resolve_pretrained(args)
+    env, policy = play.load_exported(args)
+    summary = deploy_mujoco.Summary(robots=env.num_envs, seconds=SECONDS)
+    play.run(env, policy, args, summary, {})
+    return env, summary
+
+
+def test_shipped_export_is_complete_and_small():
+    folder = PRETRAINED_ROOT / "go2_sata"
+    for name in ("policy.pt", "policy.onnx", "deploy.json", "scene.xml", "README.md"):
+        assert (folder / name).is_file(), name
+    assert sum(f.stat().st_size for f in folder.iterdir()) < 5_000_000
+
+
+def test_shipped_policy_stands_up_and_walks_forward_at_1_mps():
+    env, summary = rollout()
+    standing = (env.base_height.numpy() > deploy_mujoco.STAND_HEIGHT).mean()
+    assert standing >= 0.75  # lying flat at t = 0, most robots up after 4 s
+    assert summary.figures(skip_s=2.0)["vel"][0] > 0.5  # loose: the command is 1.0 m/s
+
+
+def test_pretrained_with_a_run_is_a_clear_error(capsys):
+    assert play.main(["--pretrained", "--load_run", "some_run"]) == 2
+    assert "drop --policy / --load_run" in capsys.readouterr().err
+
+
+def test_pretrained_for_a_task_without_one_is_a_clear_error(capsys):
+    assert evaluate.main(["--pretrained", "--task", "go2_sata_no_growth"]) == 2
+    err = capsys.readouterr().err
+    assert "No pretrained policy is shipped for task 'go2_sata_no_growth'" in err and "go2_sata" in err
+
+
+def test_deploy_loop_runs_the_shipped_policy(capsys):
+    assert deploy_mujoco.main(["--pretrained", "--seconds", "0.5"]) == 0
+    assert "estimator error" in capsys.readouterr().out
