@@ -3,18 +3,6 @@
 from legged_gym.scripts import deploy_mujoco, evaluate, play
 from legged_gym.utils.runs import PRETRAINED_ROOT
 
-SECONDS = 4.0
-
-
-def rollout(*extra):
-    args = play.parse_args(["--pretrained", "--num_envs", "8", "--sim_threads", "1", "--command", "1.0,0,0",
-                            "--seconds", str(SECONDS), "--set", "terrain.mesh_type=plane", *extra])
-    play.resolve_pretrained(args)
-    env, policy = play.load_exported(args)
-    summary = deploy_mujoco.Summary(robots=env.num_envs, seconds=SECONDS)
-    play.run(env, policy, args, summary, {})
-    return env, summary
-
 
 def test_shipped_export_is_complete_and_small():
     folder = PRETRAINED_ROOT / "go2_sata"
@@ -24,7 +12,12 @@ def test_shipped_export_is_complete_and_small():
 
 
 def test_shipped_policy_stands_up_and_walks_forward_at_1_mps():
-    env, summary = rollout()
+    args = play.parse_args(["--pretrained", "--num_envs", "8", "--sim_threads", "1", "--command", "1.0,0,0",
+                            "--seconds", "4", "--set", "terrain.mesh_type=plane"])
+    play.resolve_pretrained(args)
+    env, policy = play.load_exported(args)
+    summary = deploy_mujoco.Summary(robots=env.num_envs, seconds=args.seconds)
+    play.run(env, policy, args, summary, {})
     standing = (env.base_height.numpy() > deploy_mujoco.STAND_HEIGHT).mean()
     assert standing >= 0.75  # lying flat at t = 0, most robots up after 4 s
     assert summary.figures(skip_s=2.0)["vel"][0] > 0.5  # loose: the command is 1.0 m/s
