@@ -13,6 +13,8 @@ import torch
 from rsl_rl.algorithms import PPO
 from rsl_rl.utils import resolve_optimizer
 
+from legged_gym.learning.estimator import regress, velocity_error
+
 
 class EstimatorPPO(PPO):
     def __init__(self, actor, critic, storage, estimator_learning_rate: float = 1e-3,
@@ -45,22 +47,10 @@ class EstimatorPPO(PPO):
         actor = self._raw_actor
         obs = self.storage.observations.flatten(0, 1)
         history, target = obs[actor.history_group], obs[self.estimator_target_group]
-        n = history.shape[0]
-        size = max(n // self.estimator_num_mini_batches, 1)
-        total, batches = 0.0, 0
-        for _ in range(self.estimator_num_epochs):
-            for idx in torch.randperm(n, device=history.device).split(size):
-                with torch.autocast(torch.device(self.device).type, torch.bfloat16, enabled=self.use_mixed_precision):
-                    prediction = actor.estimate_velocity(history[idx])
-                loss = (prediction.float() - target[idx]).square().mean()
-                self.estimator_optimizer.zero_grad()
-                loss.backward()
-                torch.nn.utils.clip_grad_norm_(actor.estimator.parameters(), self.max_grad_norm)
-                self.estimator_optimizer.step()
-                total, batches = total + loss.item(), batches + 1
-        with torch.no_grad():
-            error = (actor.estimate_velocity(history) - target).norm(dim=-1).mean().item()
-        return {"estimator": total / batches, "estimator_velocity_error_mps": error}
+        loss = regress(actor, self.estimator_optimizer, history, target, self.estimator_num_epochs,
+                       self.estimator_num_mini_batches, self.use_mixed_precision, self.max_grad_norm)
+        error = velocity_error(actor, history, target).norm(dim=-1).mean().item()
+        return {"estimator": loss, "estimator_velocity_error_mps": error}
 
     def save(self) -> dict:
         saved = super().save()

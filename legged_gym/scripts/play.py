@@ -80,6 +80,12 @@ def deployment_overrides(args, env_cfg, train_cfg, extra_overrides) -> None:
 
 def load_policy(args, extra_overrides=()):
     """Env at deployment conditions and the inference policy of a checkpoint; ConfigError on mistakes."""
+    env, runner, path = load_runner(args, extra_overrides)
+    return env, runner.get_inference_policy(runner.device), path
+
+
+def load_runner(args, extra_overrides=()):
+    """Env at deployment conditions and a runner restored from a checkpoint, its actor on the estimate."""
     env_cfg = task_registry.get_env_cfg(args.task)
     train_cfg = task_registry.get_train_cfg(args.task)
     cli.apply_args(args, env_cfg, train_cfg)
@@ -92,7 +98,7 @@ def load_policy(args, extra_overrides=()):
     env = task_registry.make_env(args.task, env_cfg, device=device)
     runner = OnPolicyRunner(env, train_cfg.to_rsl_rl(env_cfg.obs_scales.lin_vel, "estimate"), None, device)
     load_checkpoint(runner, path)
-    return env, runner.get_inference_policy(device), path
+    return env, runner, path
 
 
 def check_outputs(args) -> None:

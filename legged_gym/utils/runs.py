@@ -18,10 +18,14 @@ PRETRAINED_ROOT = Path(LEGGED_GYM_ROOT_DIR) / "resources" / "policies"
 def new_run_dir(root: Path, experiment: str, run_name: str) -> Path:
     """A fresh logs/<experiment>/<date_time>[_<run_name>] folder (numbered if that second is taken)."""
     stamp = datetime.now().strftime("%Y-%m-%d_%H-%M-%S")
-    name = f"{stamp}_{run_name}" if run_name else stamp
-    path, n = Path(root) / experiment / name, 1
+    return fresh_dir(Path(root) / experiment / (f"{stamp}_{run_name}" if run_name else stamp))
+
+
+def fresh_dir(path: Path) -> Path:
+    """Create `path`, or `path-1`, `path-2`, ... if taken; never reuse a folder."""
+    name, n = path.name, 1
     while path.exists():
-        path, n = Path(root) / experiment / f"{name}-{n}", n + 1
+        path, n = path.with_name(f"{name}-{n}"), n + 1
     path.mkdir(parents=True)
     return path
 

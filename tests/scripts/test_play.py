@@ -9,16 +9,7 @@ import pytest
 import torch
 from onnx.reference import ReferenceEvaluator
 
-from legged_gym.scripts import deploy_mujoco, play, train
-
-
-@pytest.fixture(scope="module")
-def log_root(tmp_path_factory):
-    root = tmp_path_factory.mktemp("logs")
-    assert train.main(["--task", "go2_sata", "--log_root", str(root), "--num_envs", "16", "--sim_threads", "1",
-                       "--max_iterations", "2", "--set", "terrain.mesh_type=plane",
-                       "--set", "train.runner.torch_compile_mode=null"]) == 0
-    return root
+from legged_gym.scripts import deploy_mujoco, play
 
 
 def play_args(log_root, *extra):
