@@ -77,6 +77,16 @@ def test_initial_fatigue_and_commands_follow_growth(make_env):
     assert small == pytest.approx((0.3, 0.7))
 
 
+def test_small_linear_commands_become_exactly_zero_when_asked(make_env):
+    paper = make_env("growth.fixed_G=1.0", num_envs=512).commands
+    assert (paper[:, :2].norm(dim=1) > 0).all()
+    env = make_env("growth.fixed_G=1.0", "commands.min_lin_vel_norm=0.2", num_envs=512)
+    norm = env.commands[:, :2].norm(dim=1)
+    zeroed = norm == 0
+    assert 0.02 < zeroed.float().mean() < 0.15  # about pi 0.2^2 / (2 x 1), the share of the disc
+    assert (norm[~zeroed] >= 0.2).all() and (env.commands[zeroed, 2] != 0).all()
+
+
 def test_resetting_a_subset_leaves_the_others_untouched(make_env):
     env = make_env(num_envs=6)
     for _ in range(10):

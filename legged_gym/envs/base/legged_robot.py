@@ -273,7 +273,9 @@ class LeggedRobot:
             return
         ranges = torch.tensor(self.command_ranges(), dtype=torch.float32)
         u = torch.rand(len(env_ids), 3, generator=self.gen)
-        self.commands[env_ids] = ranges[:, 0] + u * (ranges[:, 1] - ranges[:, 0])
+        commands = ranges[:, 0] + u * (ranges[:, 1] - ranges[:, 0])
+        commands[commands[:, :2].norm(dim=1) < self.cfg.commands.min_lin_vel_norm, :2] = 0.0
+        self.commands[env_ids] = commands
 
     def check_termination(self) -> None:
         margin = self.cfg.asset.termination_margin

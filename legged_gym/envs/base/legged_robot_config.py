@@ -66,6 +66,9 @@ class CommandsCfg:
     lin_vel_x: tuple[float, float] = (-0.5, 1.5)  # [m/s]
     lin_vel_y: tuple[float, float] = (-0.5, 0.5)  # [m/s]
     ang_vel_yaw: tuple[float, float] = (-1.5, 1.5)  # [rad/s]
+    # linear commands with |(vx, vy)| below this become 0, so that exactly zero (turn in place, stand)
+    # is trained; legged_gym uses 0.2, the paper's sampling has no such rule (0)
+    min_lin_vel_norm: float = 0.0  # [m/s]
 
 
 @dataclass
