@@ -1,6 +1,6 @@
 """Fit a trained policy's velocity estimator at deployment conditions: the recipe's last stage.
 
-    python legged_gym/scripts/fit_estimator.py --task=go2_sata --load_run RUN [--checkpoint N]
+    python legged_gym/scripts/fit_estimator.py --task=go2_sata [--load_run RUN [--checkpoint N] | --policy DIR | --pretrained]
         [--num_envs 512] [--rounds 2] [--seconds 10] [--epochs 10]
 
 While training, the estimator regresses the simulator's velocity on rollouts in
@@ -13,7 +13,9 @@ rollouts (the paper's supervised regression, separate from PPO), and repeats on
 the aggregated data, so that later rounds see the states the fitted estimator
 leads to. The actor and critic are not touched. The checkpoint is saved with the
 fitted estimator in a new run folder `<RUN>_estimator/`, next to RUN, for
-play.py, evaluate.py and the export.
+play.py, evaluate.py and the export. An exported policy (`--policy`, or
+`--pretrained` for the shipped one) is refitted into a new export,
+logs/<experiment>/<date_time>_export_estimator/, for `--policy`.
 """
 
 import math
@@ -22,13 +24,16 @@ import sys
 from pathlib import Path
 
 import torch
+from rsl_rl.runners import OnPolicyRunner
 
+from legged_gym.envs import task_registry
 from legged_gym.learning.estimator import regress, velocity_error
-from legged_gym.scripts.play import load_runner
+from legged_gym.scripts.play import add_policy_args, load_exported, load_runner, resolve_pretrained
 from legged_gym.scripts.train import LOG_ROOT
 from legged_gym.utils import cli
 from legged_gym.utils.config import ConfigError
-from legged_gym.utils.runs import fresh_dir
+from legged_gym.utils.export import export_policy
+from legged_gym.utils.runs import fresh_dir, new_run_dir, resolve_device
 
 BATCH = 4096  # samples per regression step
 STRIDE = 4  # keep every 4th policy step: neighbouring histories overlap in 10 of 11 frames
@@ -41,6 +46,7 @@ def parse_args(argv=None):
     p.add_argument("--seconds", type=float, default=10.0, help="simulated seconds collected per round")
     p.add_argument("--epochs", type=int, default=10, help="passes over the aggregated data per round")
     p.add_argument("--learning_rate", type=float, default=3e-4, help="Adam's, cosine-decayed over each round")
+    add_policy_args(p)
     args = p.parse_args(argv)
     if args.num_envs is None:
         args.num_envs = 512
@@ -84,6 +90,23 @@ def fit(actor, history, target, epochs: int, lr: float, mixed_precision: bool) -
     return loss
 
 
+def load_export(args):
+    """Env at deployment conditions and a runner whose actor holds an export's networks (critic untrained)."""
+    env, exported = load_exported(args)
+    train_cfg = task_registry.get_train_cfg(env.cfg.name)
+    cli.apply_args(args, task_registry.get_env_cfg(env.cfg.name), train_cfg)  # load_exported set the env's
+    runner = OnPolicyRunner(env, train_cfg.to_rsl_rl(env.cfg.obs_scales.lin_vel, "estimate"), None,
+                            resolve_device(args.rl_device))
+    try:
+        missing, unexpected = runner.alg._raw_actor.load_state_dict(exported.graph.state_dict(), strict=False)
+    except RuntimeError:
+        missing, unexpected = [], ["size mismatch"]
+    if unexpected or any(not key.startswith("distribution.") for key in missing):  # only the action noise is not exported
+        raise ConfigError(f"The export in {args.policy} does not fit task '{env.cfg.name}''s networks; "
+                          "export it again with play.py from a run of this task.")
+    return env, runner, Path(args.policy)
+
+
 def save(runner, source: Path) -> Path:
     """The source checkpoint with the fitted estimator, in a new folder beside its run."""
     out = fresh_dir(source.parent.with_name(f"{source.parent.name}_estimator"))
@@ -97,10 +120,17 @@ def save(runner, source: Path) -> Path:
     return out / source.name
 
 
+def save_export(env, runner, args) -> Path:
+    """A new export with the fitted estimator, in a fresh run folder of the experiment."""
+    experiment = args.experiment_name or env.cfg.name
+    return export_policy(runner.alg._raw_actor, env, new_run_dir(args.log_root, experiment, "export_estimator"))
+
+
 def main(argv=None) -> int:
     args = parse_args(argv)
     try:
-        env, runner, source = load_runner(args)
+        resolve_pretrained(args)
+        env, runner, source = load_export(args) if args.policy else load_runner(args)
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
@@ -118,7 +148,7 @@ def main(argv=None) -> int:
         print(f"round {k}: fitted on {history.shape[0]} samples, MSE {loss:.4f}")
     history, target = collect(env, policy, args.seconds)
     print(f"fitted: on its own rollouts, {describe(actor, history, target)}")
-    print(f"Saved {save(runner, source)}")
+    print(f"Saved {save_export(env, runner, args) if args.policy else save(runner, source)}")
     return 0
 
 

@@ -45,3 +45,24 @@ def test_saves_a_new_run_with_only_the_estimator_changed(log_root, tmp_path):
 def test_unknown_run_is_a_clear_error(log_root, capsys):
     assert fit_estimator.main(fit_args(log_root, "--load_run", "no_such_run")) == 2
     assert "not found" in capsys.readouterr().err
+
+
+def test_refits_an_export_into_a_new_export_with_only_the_estimator_changed(log_root, tmp_path):
+    env, policy, path = play.load_policy(play.parse_args(fit_args(log_root)))
+    source = play.export_policy(policy, env, tmp_path / "exported")
+    argv = fit_args(tmp_path, "--policy", str(source), "--rounds", "1", "--seconds", "0.3", "--epochs", "2")
+    assert fit_estimator.main(argv) == 0
+    (fitted,) = (tmp_path / "go2_sata").glob("*_export_estimator")
+    old = torch.jit.load(str(source / "policy.pt")).state_dict()
+    new = torch.jit.load(str(fitted / "policy.pt")).state_dict()
+    changed = {k for k in old if not torch.equal(old[k], new[k])}
+    assert changed and all(k.startswith("estimator.") for k in changed)
+    assert play.main(["--policy", str(fitted), "--num_envs", "2", "--sim_threads", "1", "--seconds", "0.2"]) == 0
+
+
+def test_export_of_other_networks_is_a_clear_error(log_root, tmp_path, capsys):
+    env, policy, _ = play.load_policy(play.parse_args(fit_args(log_root)))
+    source = play.export_policy(policy, env, tmp_path / "exported")
+    argv = fit_args(tmp_path, "--policy", str(source), "--set", "train.estimator.hidden_dims=[64,32]")
+    assert fit_estimator.main(argv) == 2
+    assert "does not fit" in capsys.readouterr().err
