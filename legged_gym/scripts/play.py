@@ -1,11 +1,12 @@
 """Roll out a trained policy at full capacity; video, torque plot, viewer; export it for deployment.
 
     python legged_gym/scripts/play.py --task=go2_sata [--load_run RUN] [--checkpoint N | --policy DIR | --pretrained]
-        [--num_envs 16] [--seconds 10] [--command 1.0,0,0] [--video out.mp4] [--plot out.png] [--viewer]
+        [--num_envs 16] [--seconds 10] [--command 1.0,0,0] [--nominal] [--video out.mp4] [--plot out.png] [--viewer]
 
 Deployment conditions: G = 1 (tau_end, f_end, full-capacity rewards), the
 actor sees the estimated velocity, no pushes, no action/observation loss, no
-observation noise. The policy is exported to <run>/exported/ (see
+observation noise; `--nominal` also drops the robot's randomization (masses,
+friction, initial joints and fatigue), as deploy_mujoco.py runs it. The policy is exported to <run>/exported/ (see
 legged_gym/utils/export.py) and a summary table is printed. `--policy` plays an
 exported folder instead of a checkpoint, `--pretrained` the one shipped in
 resources/policies/<task>/.
@@ -32,6 +33,9 @@ from legged_gym.utils.runs import find_checkpoint, load_checkpoint, pretrained_p
 
 DEPLOYMENT = ["growth.fixed_G=1.0", "domain_rand.push_robots=false", "domain_rand.action_loss_prob=0",
               "domain_rand.obs_loss_prob=0", "noise.add_noise=false"]
+NOMINAL = ["domain_rand.added_mass_range=[0,0]", "domain_rand.com_offset_x=[0,0]", "domain_rand.com_offset_y=[0,0]",
+           "domain_rand.com_offset_z=[0,0]", "domain_rand.link_mass_range=[0,0]", "domain_rand.friction_range=[1,1]",
+           "domain_rand.init_fatigue=0", "init_state.joint_scale_range=[1,1]"]  # the robot of the export's scene.xml
 FPS = 30
 
 
@@ -42,6 +46,8 @@ def parse_args(argv=None):
     p.add_argument("--video", help="write an MP4 of robot 0 (offscreen, MUJOCO_GL=egl)")
     p.add_argument("--plot", help="write a PNG of one leg's actions, torques, joint velocities and fatigue")
     p.add_argument("--viewer", action="store_true", help="MuJoCo's interactive viewer (needs a display)")
+    p.add_argument("--nominal", action="store_true",
+                   help="the exported scene's robot, as deploy_mujoco.py runs it: no mass, friction, joint or fatigue randomization")
     p.add_argument("--log_root", default=str(LOG_ROOT))
     add_policy_args(p)
     p.set_defaults(num_envs=16)
@@ -240,11 +246,12 @@ def main(argv=None) -> int:
     try:
         check_outputs(args)
         resolve_pretrained(args)
+        overrides = NOMINAL if args.nominal else []
         if args.policy:
-            env, policy = load_exported(args)
+            env, policy = load_exported(args, overrides)
             print(f"Loaded the exported policy in {args.policy}")
         else:
-            env, policy, path = load_policy(args)
+            env, policy, path = load_policy(args, overrides)
             print(f"Loaded {path}; exported to {export_policy(policy, env, path.parent / 'exported')}")
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)

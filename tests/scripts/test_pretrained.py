@@ -34,6 +34,19 @@ def test_pretrained_for_a_task_without_one_is_a_clear_error(capsys):
     assert "No pretrained policy is shipped for task 'go2_sata_no_growth'" in err and "go2_sata" in err
 
 
+def test_deploy_loop_agrees_with_play_on_the_nominal_robot():
+    args = play.parse_args(["--pretrained", "--num_envs", "1", "--sim_threads", "1", "--command", "1.0,0,0",
+                            "--seconds", "4", "--set", "terrain.mesh_type=plane"])
+    play.resolve_pretrained(args)
+    env, policy = play.load_exported(args, play.NOMINAL)
+    played = deploy_mujoco.Summary(robots=1, seconds=args.seconds)
+    play.run(env, policy, args, played, {})
+    deployed = deploy_mujoco.rollout(PRETRAINED_ROOT / "go2_sata", [1.0, 0.0, 0.0], args.seconds)
+    a, b = played.figures(), deployed.figures()
+    assert abs(a["vel"][0] - b["vel"][0]) <= 0.1 * abs(a["vel"][0])
+    assert abs(a["tau_mean"] - b["tau_mean"]) <= 0.1 * a["tau_mean"]
+
+
 def test_deploy_loop_runs_the_shipped_policy(capsys):
     assert deploy_mujoco.main(["--pretrained", "--seconds", "0.5"]) == 0
     assert "estimator error" in capsys.readouterr().out
