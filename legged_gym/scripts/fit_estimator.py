@@ -102,7 +102,7 @@ def load_export(args):
     except RuntimeError:
         missing, unexpected = [], ["size mismatch"]
     if unexpected or any(not key.startswith("distribution.") for key in missing):  # only the action noise is not exported
-        raise ConfigError(f"The export in {args.policy} does not fit task '{env.cfg.name}''s networks; "
+        raise ConfigError(f"The export in {args.policy} does not fit the networks of task '{env.cfg.name}'; "
                           "export it again with play.py from a run of this task.")
     return env, runner, Path(args.policy)
 
