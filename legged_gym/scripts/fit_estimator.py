@@ -24,11 +24,11 @@ import sys
 from pathlib import Path
 
 import torch
-from rsl_rl.runners import OnPolicyRunner
 
 from legged_gym.envs import task_registry
 from legged_gym.learning.estimator import regress, velocity_error
-from legged_gym.scripts.play import add_policy_args, load_exported, load_runner, resolve_pretrained
+from legged_gym.scripts.play import (add_policy_args, deployment_runner, load_exported, load_runner,
+                                     resolve_pretrained)
 from legged_gym.scripts.train import LOG_ROOT
 from legged_gym.utils import cli
 from legged_gym.utils.config import ConfigError
@@ -95,16 +95,20 @@ def load_export(args):
     env, exported = load_exported(args)
     train_cfg = task_registry.get_train_cfg(env.cfg.name)
     cli.apply_args(args, task_registry.get_env_cfg(env.cfg.name), train_cfg)  # load_exported set the env's
-    runner = OnPolicyRunner(env, train_cfg.to_rsl_rl(env.cfg.obs_scales.lin_vel, "estimate"), None,
-                            resolve_device(args.rl_device))
-    try:
-        missing, unexpected = runner.alg._raw_actor.load_state_dict(exported.graph.state_dict(), strict=False)
-    except RuntimeError:
-        missing, unexpected = [], ["size mismatch"]
-    if unexpected or any(not key.startswith("distribution.") for key in missing):  # only the action noise is not exported
+    runner = deployment_runner(env, train_cfg, resolve_device(args.rl_device))
+    if not load_export_weights(runner.alg._raw_actor, exported.graph):
         raise ConfigError(f"The export in {args.policy} does not fit the networks of task '{env.cfg.name}'; "
                           "export it again with play.py from a run of this task.")
     return env, runner, Path(args.policy)
+
+
+def load_export_weights(actor, graph) -> bool:
+    """Copy an export's estimator and actor weights into `actor`; False if they do not fit."""
+    try:
+        missing, unexpected = actor.load_state_dict(graph.state_dict(), strict=False)
+    except RuntimeError:  # size mismatch
+        return False
+    return not unexpected and all(key.startswith("distribution.") for key in missing)  # the action noise is not exported
 
 
 def save(runner, source: Path) -> Path:

@@ -102,9 +102,14 @@ def load_runner(args, extra_overrides=()):
     deployment_overrides(args, env_cfg, train_cfg, extra_overrides)  # ...over the run's own settings
     device = resolve_device(args.rl_device)
     env = task_registry.make_env(args.task, env_cfg, device=device)
-    runner = OnPolicyRunner(env, train_cfg.to_rsl_rl(env_cfg.obs_scales.lin_vel, "estimate"), None, device)
+    runner = deployment_runner(env, train_cfg, device)
     load_checkpoint(runner, path)
     return env, runner, path
+
+
+def deployment_runner(env, train_cfg, device: str) -> OnPolicyRunner:
+    """A runner without a log folder whose actor acts on its estimate, as deployed."""
+    return OnPolicyRunner(env, train_cfg.to_rsl_rl(env.cfg.obs_scales.lin_vel, "estimate"), None, device)
 
 
 def check_outputs(args) -> None:

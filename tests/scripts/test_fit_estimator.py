@@ -47,9 +47,13 @@ def test_unknown_run_is_a_clear_error(log_root, capsys):
     assert "not found" in capsys.readouterr().err
 
 
+def export(log_root, out):
+    env, policy, _ = play.load_policy(play.parse_args(fit_args(log_root)))
+    return play.export_policy(policy, env, out)
+
+
 def test_refits_an_export_into_a_new_export_with_only_the_estimator_changed(log_root, tmp_path):
-    env, policy, path = play.load_policy(play.parse_args(fit_args(log_root)))
-    source = play.export_policy(policy, env, tmp_path / "exported")
+    source = export(log_root, tmp_path / "exported")
     argv = fit_args(tmp_path, "--policy", str(source), "--rounds", "1", "--seconds", "0.3", "--epochs", "2")
     assert fit_estimator.main(argv) == 0
     (fitted,) = (tmp_path / "go2_sata").glob("*_export_estimator")
@@ -61,8 +65,7 @@ def test_refits_an_export_into_a_new_export_with_only_the_estimator_changed(log_
 
 
 def test_export_of_other_networks_is_a_clear_error(log_root, tmp_path, capsys):
-    env, policy, _ = play.load_policy(play.parse_args(fit_args(log_root)))
-    source = play.export_policy(policy, env, tmp_path / "exported")
+    source = export(log_root, tmp_path / "exported")
     argv = fit_args(tmp_path, "--policy", str(source), "--set", "train.estimator.hidden_dims=[64,32]")
     assert fit_estimator.main(argv) == 2
     assert "does not fit" in capsys.readouterr().err

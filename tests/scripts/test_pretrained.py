@@ -11,13 +11,19 @@ def test_shipped_export_is_complete_and_small():
     assert sum(f.stat().st_size for f in folder.iterdir()) < 5_000_000
 
 
-def test_shipped_policy_stands_up_and_walks_forward_at_1_mps():
-    args = play.parse_args(["--pretrained", "--num_envs", "8", "--sim_threads", "1", "--command", "1.0,0,0",
+def play_shipped(num_envs: int, overrides=()):
+    """4 s of the shipped policy on flat ground at a 1.0 m/s command: the env and play's summary."""
+    args = play.parse_args(["--pretrained", "--num_envs", str(num_envs), "--sim_threads", "1", "--command", "1.0,0,0",
                             "--seconds", "4", "--set", "terrain.mesh_type=plane"])
     play.resolve_pretrained(args)
-    env, policy = play.load_exported(args)
+    env, policy = play.load_exported(args, overrides)
     summary = deploy_mujoco.Summary(robots=env.num_envs, seconds=args.seconds)
     play.run(env, policy, args, summary, {})
+    return env, summary
+
+
+def test_shipped_policy_stands_up_and_walks_forward_at_1_mps():
+    env, summary = play_shipped(8)
     standing = (env.base_height.numpy() > deploy_mujoco.STAND_HEIGHT).mean()
     assert standing >= 0.75  # lying flat at t = 0, most robots up after 4 s
     assert summary.figures(skip_s=2.0)["vel"][0] > 0.5  # loose: the command is 1.0 m/s
@@ -35,13 +41,8 @@ def test_pretrained_for_a_task_without_one_is_a_clear_error(capsys):
 
 
 def test_deploy_loop_agrees_with_play_on_the_nominal_robot():
-    args = play.parse_args(["--pretrained", "--num_envs", "1", "--sim_threads", "1", "--command", "1.0,0,0",
-                            "--seconds", "4", "--set", "terrain.mesh_type=plane"])
-    play.resolve_pretrained(args)
-    env, policy = play.load_exported(args, play.NOMINAL)
-    played = deploy_mujoco.Summary(robots=1, seconds=args.seconds)
-    play.run(env, policy, args, played, {})
-    deployed = deploy_mujoco.rollout(PRETRAINED_ROOT / "go2_sata", [1.0, 0.0, 0.0], args.seconds)
+    _, played = play_shipped(1, play.NOMINAL)
+    deployed = deploy_mujoco.rollout(PRETRAINED_ROOT / "go2_sata", [1.0, 0.0, 0.0], played.seconds)
     a, b = played.figures(), deployed.figures()
     assert abs(a["vel"][0] - b["vel"][0]) <= 0.1 * abs(a["vel"][0])
     assert abs(a["tau_mean"] - b["tau_mean"]) <= 0.1 * a["tau_mean"]
