@@ -9,6 +9,8 @@ each). Per command and terrain: mean tracking error of the commanded component
 over the last 8 s, fall rate (flipped, or base below 0.12 m for 1 s after
 standing), time to stand up (base above 0.2 m; 10 s if never), mean |torque|.
 The last line is machine-readable; vx_err averages the four vx commands.
+`--true_velocity` (checkpoints only) feeds the actor the simulator's velocity
+instead of its estimate: a diagnosis of actor against estimator, not the protocol.
 """
 
 import sys
@@ -30,8 +32,11 @@ def make(args, terrain: str):
     args.num_envs = args.robots * len(COMMANDS)
     overrides = [f"terrain.mesh_type={terrain}", "env.episode_length_s=1000"]
     if args.policy:
+        if args.true_velocity:
+            raise ConfigError("--true_velocity needs a checkpoint (--load_run/--checkpoint): "
+                              "an export has its estimator built in.")
         return load_exported(args, overrides)
-    return load_policy(args, overrides)[:2]
+    return load_policy(args, overrides, "simulator" if args.true_velocity else "estimate")[:2]
 
 
 def rollout(env, policy, robots: int, seconds: float) -> dict:
@@ -87,6 +92,8 @@ def main(argv=None) -> int:
     p.add_argument("--log_root", default=str(LOG_ROOT))
     p.add_argument("--robots", type=int, default=64, help="robots per command (protocol: 64)")
     p.add_argument("--seconds", type=float, default=10.0, help="seconds per command (protocol: 10)")
+    p.add_argument("--true_velocity", action="store_true",
+                   help="the actor sees the simulator's velocity, not its estimate (diagnosis, checkpoints only)")
     args = p.parse_args(argv)
     if args.seed is None:
         args.seed = 1
@@ -99,6 +106,8 @@ def main(argv=None) -> int:
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
+    if args.true_velocity:
+        print("actor on the simulator's velocity (a diagnosis, not the protocol)")
     print(report(results))
     return 0
 

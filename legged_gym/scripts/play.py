@@ -84,14 +84,15 @@ def deployment_overrides(args, env_cfg, train_cfg, extra_overrides) -> None:
     apply_overrides(env_cfg, list(extra_overrides))
 
 
-def load_policy(args, extra_overrides=()):
+def load_policy(args, extra_overrides=(), velocity_source: str = "estimate"):
     """Env at deployment conditions and the inference policy of a checkpoint; ConfigError on mistakes."""
-    env, runner, path = load_runner(args, extra_overrides)
+    env, runner, path = load_runner(args, extra_overrides, velocity_source)
     return env, runner.get_inference_policy(runner.device), path
 
 
-def load_runner(args, extra_overrides=()):
-    """Env at deployment conditions and a runner restored from a checkpoint, its actor on the estimate."""
+def load_runner(args, extra_overrides=(), velocity_source: str = "estimate"):
+    """Env at deployment conditions and a runner restored from a checkpoint, its actor on the estimate
+    (or, for diagnosis, `velocity_source="simulator"`: on the simulator's velocity)."""
     env_cfg = task_registry.get_env_cfg(args.task)
     train_cfg = task_registry.get_train_cfg(args.task)
     cli.apply_args(args, env_cfg, train_cfg)
@@ -102,14 +103,14 @@ def load_runner(args, extra_overrides=()):
     deployment_overrides(args, env_cfg, train_cfg, extra_overrides)  # ...over the run's own settings
     device = resolve_device(args.rl_device)
     env = task_registry.make_env(args.task, env_cfg, device=device)
-    runner = deployment_runner(env, train_cfg, device)
+    runner = deployment_runner(env, train_cfg, device, velocity_source)
     load_checkpoint(runner, path)
     return env, runner, path
 
 
-def deployment_runner(env, train_cfg, device: str) -> OnPolicyRunner:
-    """A runner without a log folder whose actor acts on its estimate, as deployed."""
-    return OnPolicyRunner(env, train_cfg.to_rsl_rl(env.cfg.obs_scales.lin_vel, "estimate"), None, device)
+def deployment_runner(env, train_cfg, device: str, velocity_source: str = "estimate") -> OnPolicyRunner:
+    """A runner without a log folder; its actor acts on its estimate, as deployed, by default."""
+    return OnPolicyRunner(env, train_cfg.to_rsl_rl(env.cfg.obs_scales.lin_vel, velocity_source), None, device)
 
 
 def check_outputs(args) -> None:

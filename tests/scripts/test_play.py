@@ -124,6 +124,29 @@ def test_evaluate_prints_the_protocol_line_for_an_export(log_root, capsys):
     assert out[-1].startswith("eval: flat_vx_err=") and "yaw_err=" in out[-1]
 
 
+@pytest.mark.parametrize("source", ["estimate", "simulator"])
+def test_only_the_estimate_source_makes_the_policy_depend_on_the_estimator(log_root, source):
+    env, runner, _ = play.load_runner(play.parse_args(play_args(log_root)), velocity_source=source)
+    policy, obs = runner.get_inference_policy(runner.device), env.get_observations()
+    with torch.no_grad():
+        before = policy(obs).clone()
+        for weight in runner.alg.get_policy().estimator.parameters():
+            weight.zero_()
+        after = policy(obs)
+    assert torch.equal(after, before) == (source == "simulator")
+
+
+def test_evaluate_with_the_true_velocity_prints_the_protocol_line(log_root, capsys):
+    from legged_gym.scripts import evaluate
+    argv = ["--log_root", str(log_root), "--robots", "1", "--seconds", "0.5", "--sim_threads", "1", "--true_velocity"]
+    assert evaluate.main(argv) == 0
+    out = capsys.readouterr().out.strip().splitlines()
+    assert "actor on the simulator's velocity (a diagnosis, not the protocol)" in out
+    assert out[-1].startswith("eval: flat_vx_err=")
+    assert evaluate.main(["--pretrained", "--true_velocity"]) == 2
+    assert "--true_velocity needs a checkpoint" in capsys.readouterr().err
+
+
 def test_evaluate_without_export_is_a_clear_error(tmp_path, capsys):
     from legged_gym.scripts import evaluate
     assert evaluate.main(["--policy", str(tmp_path)]) == 2
