@@ -1,8 +1,9 @@
-"""Registered tasks: go2_sata and the paper's two ablations."""
+"""Registered tasks: go2_sata, the paper's two ablations, and go2_sata_turning (not the paper)."""
 
 from dataclasses import dataclass, field
 
 from legged_gym.actuators import BiomechanicalActuatorCfg
+from legged_gym.envs.base.legged_robot_config import CommandsCfg, RewardScalesCfg, RewardsCfg
 from legged_gym.envs.base.legged_robot_ppo_config import LeggedRobotPPOCfg
 from legged_gym.envs.go2.go2_sata import Go2Sata
 from legged_gym.envs.go2.go2_sata_config import Go2SataCfg
@@ -23,6 +24,16 @@ class Go2SataNoGrowthCfg(Go2SataCfg):
     growth: GrowthCfg = field(default_factory=lambda: GrowthCfg(fixed_G=1.0))
 
 
+@dataclass
+class Go2SataTurningCfg(Go2SataCfg):
+    """Not the paper: tracking-yaw weight 25 (paper: 5) and pure turns in the command mix (linear
+    commands under 0.25 m/s zeroed), so that the robot learns to turn in place. The paper's reward pays
+    turning at 1 rad/s no more than standing still (docs/training_log.md, session 7)."""
+    rewards: RewardsCfg = field(default_factory=lambda: RewardsCfg(scales=RewardScalesCfg(tracking_yaw=25.0)))
+    commands: CommandsCfg = field(default_factory=lambda: CommandsCfg(min_lin_vel_norm=0.25))
+
+
 task_registry.register("go2_sata", Go2Sata, Go2SataCfg, LeggedRobotPPOCfg)
 task_registry.register("go2_sata_no_biomech", Go2Sata, Go2SataNoBiomechCfg, LeggedRobotPPOCfg)
 task_registry.register("go2_sata_no_growth", Go2Sata, Go2SataNoGrowthCfg, LeggedRobotPPOCfg)
+task_registry.register("go2_sata_turning", Go2Sata, Go2SataTurningCfg, LeggedRobotPPOCfg)

@@ -1,20 +1,23 @@
-"""The policy shipped in resources/policies/go2_sata/: it loads through --pretrained, stands up and walks."""
+"""The policies shipped in resources/policies/: they load through --pretrained, stand up, walk, turn."""
+
+import pytest
 
 from legged_gym.scripts import deploy_mujoco, evaluate, play
 from legged_gym.utils.runs import PRETRAINED_ROOT
 
 
-def test_shipped_export_is_complete_and_small():
-    folder = PRETRAINED_ROOT / "go2_sata"
+@pytest.mark.parametrize("task", ["go2_sata", "go2_sata_turning"])
+def test_shipped_export_is_complete_and_small(task):
+    folder = PRETRAINED_ROOT / task
     for name in ("policy.pt", "policy.onnx", "deploy.json", "scene.xml", "README.md"):
         assert (folder / name).is_file(), name
     assert sum(f.stat().st_size for f in folder.iterdir()) < 5_000_000
 
 
-def play_shipped(num_envs: int, overrides=()):
-    """4 s of the shipped policy on flat ground at a 1.0 m/s command: the env and play's summary."""
-    args = play.parse_args(["--pretrained", "--num_envs", str(num_envs), "--sim_threads", "1", "--command", "1.0,0,0",
-                            "--seconds", "4", "--set", "terrain.mesh_type=plane"])
+def play_shipped(num_envs: int, overrides=(), task="go2_sata", command="1.0,0,0"):
+    """4 s of a shipped policy on flat ground at a fixed command: the env and play's summary."""
+    args = play.parse_args(["--pretrained", "--task", task, "--num_envs", str(num_envs), "--sim_threads", "1",
+                            "--command", command, "--seconds", "4", "--set", "terrain.mesh_type=plane"])
     play.resolve_pretrained(args)
     env, policy = play.load_exported(args, overrides)
     summary = deploy_mujoco.Summary(robots=env.num_envs, seconds=args.seconds)
@@ -27,6 +30,12 @@ def test_shipped_policy_stands_up_and_walks_forward_at_1_mps():
     standing = (env.base_height.numpy() > deploy_mujoco.STAND_HEIGHT).mean()
     assert standing >= 0.75  # lying flat at t = 0, most robots up after 4 s
     assert summary.figures(skip_s=2.0)["vel"][0] > 0.5  # loose: the command is 1.0 m/s
+
+
+def test_shipped_turning_policy_stands_up_and_turns_in_place_at_1_radps():
+    env, summary = play_shipped(8, task="go2_sata_turning", command="0,0,1.0")
+    assert (env.base_height.numpy() > deploy_mujoco.STAND_HEIGHT).mean() >= 0.75
+    assert summary.figures(skip_s=2.0)["vel"][2] > 0.5  # loose: the command is 1 rad/s
 
 
 def test_pretrained_with_a_run_is_a_clear_error(capsys):
