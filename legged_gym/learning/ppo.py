@@ -2,7 +2,14 @@
 
 Each update first regresses the estimator (its own Adam, MSE to the
 simulator's velocity) on the rollout just collected, then runs rsl-rl's PPO
-update unchanged. The checkpoint gains the estimator optimizer and the
+update unchanged, over `GatherOnceStorage` (the same mini-batches, gathered once
+per update and without the estimator's history). The networks' ELUs run in
+place, so that autograd keeps their outputs and differentiates from them (no
+exponential recomputed in the backward pass; the same function and gradient).
+With mixed precision on, the rollout's forward passes run under the same bf16
+autocast as the update (a quarter of the collection's non-physics time in fp32),
+so the stored log-probabilities come from the precision that recomputes them.
+The checkpoint gains the estimator optimizer and the
 environment's state (the growth step), so a resumed run continues the same
 G(t) curve.
 """
@@ -14,6 +21,7 @@ from rsl_rl.algorithms import PPO
 from rsl_rl.utils import resolve_optimizer
 
 from legged_gym.learning.estimator import regress, velocity_error
+from legged_gym.learning.storage import GatherOnceStorage
 
 
 class EstimatorPPO(PPO):
@@ -21,6 +29,9 @@ class EstimatorPPO(PPO):
                  estimator_num_epochs: int = 1, estimator_num_mini_batches: int = 4,
                  estimator_target_group: str = "estimator_target", **kwargs):
         super().__init__(actor, critic, storage, **kwargs)
+        for module in chain(actor.modules(), critic.modules()):
+            if isinstance(module, torch.nn.ELU):
+                module.inplace = True
         self.env = None  # set by construct_algorithm: its state goes into checkpoints
         estimator = self._raw_actor.estimator
         skip = {id(p) for p in estimator.parameters()}
@@ -35,13 +46,27 @@ class EstimatorPPO(PPO):
     def construct_algorithm(obs, env, cfg, device):
         alg = PPO.construct_algorithm(obs, env, cfg, device)
         alg.env = env
+        alg.storage = GatherOnceStorage("rl", env.num_envs, cfg["num_steps_per_env"], obs, [env.num_actions],
+                                        device, batch_groups=alg._batch_groups())
         return alg
+
+    def act(self, obs):
+        with torch.autocast(torch.device(self.device).type, torch.bfloat16, enabled=self.use_mixed_precision):
+            return super().act(obs)
 
     def update(self) -> dict:
         estimator_losses = self._update_estimator()
         losses = super().update()
         losses.update(estimator_losses)
         return losses
+
+    def _batch_groups(self) -> list[str]:
+        """The observation groups actor and critic read in the PPO update."""
+        actor = self._raw_actor
+        groups = [*actor.obs_groups, *self._raw_critic.obs_groups]
+        if actor.velocity_source == "estimate":
+            groups.append(actor.history_group)
+        return list(dict.fromkeys(groups))
 
     def _update_estimator(self) -> dict:
         actor = self._raw_actor

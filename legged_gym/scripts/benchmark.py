@@ -1,6 +1,7 @@
 """Where the time goes: raw mujoco.batch physics vs the full environment, same model and threads.
 
     python legged_gym/scripts/benchmark.py --task go2_sata --num_envs 4096 --steps 300
+    python legged_gym/scripts/benchmark.py --task go2_sata --num_envs 4096 --learner
 
 (a) raw: a `mujoco.batch.Batch` of the task's compiled model (terrain included),
     random torques within the motor bounds, one `step()` per physics step;
@@ -11,6 +12,12 @@ is not the same workload as (a): its resets put robots in the air for a while
 (no contacts), so the ratio can exceed 1. The share of the env's wall time
 spent inside `Batch.step` measures the env's own overhead directly. The last
 line is machine-readable.
+
+`--learner` times whole training iterations of the task's own runner instead
+(rsl-rl's collection and learning times, median over `--iterations` after the
+compiling ones) against two floors measured in the same run: raw `Batch.step()`
+for the substeps of one rollout, and the update's matrix products replayed alone
+at their shapes and precision.
 """
 
 import argparse
@@ -21,9 +28,12 @@ import time
 import numpy as np
 import torch
 from mujoco import batch as mj_batch
+from rsl_rl.runners import OnPolicyRunner
 
 from legged_gym.envs import task_registry
-from legged_gym.utils.config import ConfigError
+from legged_gym.learning.floors import matmul_flops, record_matmuls, replay_matmuls, time_iterations
+from legged_gym.utils.config import ConfigError, apply_overrides
+from legged_gym.utils.memory import retain_freed_memory
 
 
 def raw_physics_rate(env, steps: int) -> float:
@@ -68,16 +78,63 @@ def env_physics_rate(env, steps: int) -> tuple[float, float, float]:
     return env.num_envs * substeps / elapsed, substeps / steps, physics[0] / elapsed
 
 
+def _returns(alg, env) -> None:
+    with torch.inference_mode():  # as the runner computes them
+        alg.compute_returns(env.get_observations())
+
+
+def learner_figures(env, train_cfg, iterations: int) -> dict:
+    """One iteration of the task's training against its physics and matrix-product floors."""
+    runner = OnPolicyRunner(env, train_cfg.to_rsl_rl(env.cfg.obs_scales.lin_vel), None, "cpu")
+    first = env.growth.step_count
+    collection, update = time_iterations(runner, warmup=2, measured=iterations)
+    substeps = (env.growth.step_count - first) / (iterations + 2)  # per rollout
+    physics_floor = substeps * env.num_envs / raw_physics_rate(env, int(round(substeps)))
+    alg = runner.alg
+    compiled = alg.actor, alg.critic
+    alg.actor, alg.critic = alg._raw_actor, alg._raw_critic  # the products as eager mode dispatches them
+    alg.storage.step = alg.storage.num_transitions_per_env  # replay the last rollout
+    calls = record_matmuls(lambda: (_returns(alg, env), alg.update()))
+    alg.actor, alg.critic = compiled
+    gemm_floor = replay_matmuls(calls)
+    return {"collection_s": collection, "physics_floor_s": physics_floor,
+            "collection_ratio": collection / physics_floor, "update_s": update, "gemm_floor_s": gemm_floor,
+            "update_ratio": update / gemm_floor, "iteration_s": collection + update,
+            "threads": torch.get_num_threads(), "num_envs": env.num_envs,
+            "gemm_tflops": matmul_flops(calls) / gemm_floor / 1e12, "substeps_per_rollout": substeps}
+
+
+def run_learner(args, env_overrides: list[str]) -> int:
+    train_cfg = task_registry.get_train_cfg(args.task)
+    apply_overrides(train_cfg, [s[len("train."):] for s in args.set if s.startswith("train.")])
+    torch.manual_seed(train_cfg.seed)
+    retain_freed_memory()  # as train.py does
+    env = task_registry.make_env(args.task, overrides=[s for s in env_overrides if not s.startswith("train.")])
+    f = learner_figures(env, train_cfg, args.iterations)
+    print(f"terrain={env.cfg.terrain.mesh_type} G={env.G:.3f} substeps_per_rollout={f['substeps_per_rollout']:.0f} "
+          f"gemm_tflops={f['gemm_tflops']:.2f} mixed_precision={train_cfg.algorithm.use_mixed_precision} "
+          f"compile={train_cfg.runner.torch_compile_mode}")
+    keys = ("collection_s", "physics_floor_s", "collection_ratio", "update_s", "gemm_floor_s", "update_ratio",
+            "iteration_s")
+    print("learner: " + " ".join(f"{k}={f[k]:.3f}" for k in keys) + f" threads={f['threads']} num_envs={f['num_envs']}")
+    return 0
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--task", default="go2_sata")
     parser.add_argument("--num_envs", type=int, default=4096)
     parser.add_argument("--steps", type=int, default=300, help="policy steps of the env; raw runs the same physics steps")
     parser.add_argument("--sim_threads", type=int, default=0, help="mujoco.batch threads (0: all cores)")
-    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="config override")
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                        help="config override ('train.' prefix: training config, with --learner)")
+    parser.add_argument("--learner", action="store_true", help="time training iterations against their floors")
+    parser.add_argument("--iterations", type=int, default=3, help="measured iterations of --learner")
     args = parser.parse_args(argv)
     try:
         overrides = [f"env.num_envs={args.num_envs}", f"sim.threads={args.sim_threads}", *args.set]
+        if args.learner:
+            return run_learner(args, overrides)
         env = task_registry.make_env(args.task, overrides=overrides)
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)

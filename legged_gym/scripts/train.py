@@ -20,6 +20,7 @@ from legged_gym import LEGGED_GYM_ROOT_DIR
 from legged_gym.envs import task_registry
 from legged_gym.utils import cli
 from legged_gym.utils.config import ConfigError, dump_yaml
+from legged_gym.utils.memory import retain_freed_memory
 from legged_gym.utils.runs import find_checkpoint, load_checkpoint, new_run_dir, resolve_device
 
 LOG_ROOT = Path(LEGGED_GYM_ROOT_DIR) / "logs"
@@ -44,6 +45,7 @@ def setup(args):
     experiment = train_cfg.runner.experiment_name
     resume_from = find_checkpoint(args.log_root, experiment, args.load_run, args.checkpoint) if args.resume else None
     torch.manual_seed(train_cfg.seed)
+    retain_freed_memory()
     env = task_registry.make_env(args.task, env_cfg, device=device)
     log_dir = new_run_dir(args.log_root, experiment, train_cfg.runner.run_name)
     dump_yaml(env_cfg, log_dir / "env.yaml")
