@@ -1,4 +1,5 @@
-"""Registered tasks: go2_sata, the paper's two ablations, and go2_sata_turning (not the paper)."""
+"""Registered tasks: go2_sata, the paper's two ablations, go2_sata_turning (not the paper) and go2_sata_fast
+(the paper's method with its growth compressed 4x)."""
 
 from dataclasses import dataclass, field
 
@@ -33,7 +34,15 @@ class Go2SataTurningCfg(Go2SataCfg):
     commands: CommandsCfg = field(default_factory=lambda: CommandsCfg(min_lin_vel_norm=0.25))
 
 
+@dataclass
+class Go2SataFastCfg(Go2SataCfg):
+    """The paper's method with growth compressed 4x (k 1.2e-4, t0 6,000 substeps; paper: 3e-5, 24,000):
+    with 4096 envs G reaches 0.5 near iteration 240 and 0.84 near 650. Everything else is the paper's."""
+    growth: GrowthCfg = field(default_factory=lambda: GrowthCfg(k=1.2e-4, t0=6000.0))
+
+
 task_registry.register("go2_sata", Go2Sata, Go2SataCfg, LeggedRobotPPOCfg)
 task_registry.register("go2_sata_no_biomech", Go2Sata, Go2SataNoBiomechCfg, LeggedRobotPPOCfg)
 task_registry.register("go2_sata_no_growth", Go2Sata, Go2SataNoGrowthCfg, LeggedRobotPPOCfg)
 task_registry.register("go2_sata_turning", Go2Sata, Go2SataTurningCfg, LeggedRobotPPOCfg)
+task_registry.register("go2_sata_fast", Go2Sata, Go2SataFastCfg, LeggedRobotPPOCfg)
