@@ -21,7 +21,7 @@ from pathlib import Path
 import torch
 from torch import nn
 
-from legged_gym.envs.go2.go2_sata import ACC_SCALE
+from legged_gym.envs.go2.go2_robot import ACC_SCALE
 from legged_gym.sim.batch_sim import build_spec, set_joint_ranges
 from legged_gym.sim.terrain import Terrain, TerrainCfg
 from legged_gym.utils.config import ConfigError

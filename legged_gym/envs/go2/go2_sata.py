@@ -10,26 +10,12 @@ the authors' release (see docs/rewards.md).
 """
 
 import torch
-from tensordict import TensorDict
 
-from legged_gym.envs.base.legged_robot import LeggedRobot
+from legged_gym.envs.go2.go2_robot import Go2Robot
 from legged_gym.utils.config import ConfigError
 
-ACC_SCALE = 0.1  # IMU specific force [m/s^2] to O(1) estimator inputs
 
-
-class Go2Sata(LeggedRobot):
-    # ----- joints -----------------------------------------------------------------------------
-    def _joint_ranges(self, joint_names):
-        a = self.cfg.asset
-        def limits(name):
-            if "hip" in name:
-                return a.hip_range
-            if "thigh" in name:
-                return a.front_thigh_range if name.startswith("F") else a.rear_thigh_range
-            return a.calf_range
-        return {name: limits(name) for name in joint_names}
-
+class Go2Sata(Go2Robot):
     def _default_joint_pos(self, joint_names, standing: bool = False):
         ip = self.cfg.init_state
         thigh, calf = (ip.stand_thigh, ip.stand_calf) if standing else (ip.thigh, ip.calf)
@@ -53,43 +39,15 @@ class Go2Sata(LeggedRobot):
             torch.full((3,), nz.lin_vel), torch.full((3,), nz.ang_vel), torch.full((3,), nz.gravity),
             torch.full((j,), nz.dof_pos), torch.full((j,), nz.dof_vel), torch.zeros(3 + j),
             torch.full((j,), nz.fatigue)]) * self.obs_scale
-        self.privileged = torch.from_numpy(self.friction).float()[:, None], torch.from_numpy(self.added_mass).float()[:, None]
         self.num_obs = self.obs_scale.shape[0]
         self.policy_obs = torch.zeros(self.num_envs, self.num_obs)
-        frame = 2 * j + 9
-        self.history = torch.zeros(self.num_envs, self.cfg.estimator.history_length, frame)
-        self.fresh = torch.ones(self.num_envs, dtype=torch.bool)
-
-    def _reset_observation_state(self, env_ids):
-        self.fresh[env_ids] = True
 
     def compute_observations(self):
-        clip = self.cfg.obs_scales.clip_observations
         clean = torch.cat([self.base_lin_vel, self.base_ang_vel, self.projected_gravity,
                            self.dof_pos - self.default_dof_pos, self.dof_vel, self.commands,
                            self.actuator.tau, self.actuator.zeta], 1) * self.obs_scale
-        noisy = clean
-        if self.cfg.noise.add_noise:
-            noisy = clean + (2 * torch.rand(clean.shape, generator=self.gen) - 1) * self.noise_scale
-        # observation loss: the policy sees its previous observation again
-        lost = (torch.rand(self.num_envs, generator=self.gen) < self.cfg.domain_rand.obs_loss_prob) & ~self.fresh
-        self.policy_obs = torch.where(lost[:, None], self.policy_obs, noisy).clamp(-clip, clip)
-        self._push_history(noisy)
-        self.fresh[:] = False
-        critic = torch.cat([clean.clamp(-clip, clip), self.base_height[:, None], *self.privileged], 1)
-        self.obs_dict = TensorDict({
-            "policy": self.policy_obs,
-            "critic": critic,
-            "estimator_history": self.history.flatten(1),
-            "estimator_target": self.base_lin_vel.clone(),
-        }, batch_size=[self.num_envs])
-
-    def _push_history(self, noisy):
-        """Append [q, qdot, acc, w, g] (noisy, scaled) to the estimator history; fresh envs fill it."""
         j = self.num_actions
-        frame = torch.cat([noisy[:, 9:9 + 2 * j], self.imu_acc * ACC_SCALE, noisy[:, 3:9]], 1)
-        self.history = torch.cat([self.history[:, 1:], frame[:, None]], 1)
-        self.history[self.fresh] = frame[self.fresh, None]
+        self._observe(clean, q=slice(9, 9 + j), qdot=slice(9 + j, 9 + 2 * j), w=slice(3, 6), g=slice(6, 9))
 
     # ----- rewards: phi(x) = exp(-4 |x|); weights x dt come from the config -----------------------
     def _phi(self, x):
