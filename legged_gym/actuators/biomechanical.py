@@ -51,8 +51,10 @@ class BiomechanicalActuator:
         self.tau[env_ids] = 0.0
         self.zeta[env_ids] = zeta0 if self.cfg.fatigue else 0.0
 
-    def compute(self, action: torch.Tensor, qdot: torch.Tensor, tau_limit: float, hold: torch.Tensor) -> torch.Tensor:
-        """One substep: torques for joint velocities `qdot`; `hold` (num_envs,) marks lost actions."""
+    def compute(self, action: torch.Tensor, q: torch.Tensor, qdot: torch.Tensor, tau_limit: float,
+                hold: torch.Tensor) -> torch.Tensor:
+        """One substep: torques for joint velocities `qdot` (positions `q` unused); `hold` (num_envs,) marks
+        lost actions."""
         cfg = self.cfg
         drive = action * (cfg.kappa / tau_limit)
         alpha_cur = torch.tanh(drive) if cfg.activation else drive

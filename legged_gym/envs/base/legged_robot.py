@@ -17,7 +17,7 @@ import numpy as np
 import torch
 from tensordict import TensorDict
 
-from legged_gym.actuators import BiomechanicalActuator
+from legged_gym.actuators import make_actuator
 from legged_gym.envs.base.legged_robot_config import LeggedRobotCfg
 from legged_gym.schedules import Growth
 from legged_gym.sim.batch_sim import BatchSim, build_spec, compile_spec, motor_joints
@@ -58,10 +58,10 @@ class LeggedRobot:
         self.sim = BatchSim(model, self.num_envs, cfg.sim.threads, self.joint_names)
         self.num_actions = len(self.joint_names)
         self.growth = Growth(cfg.growth, cfg.sim.dt)
-        self.actuator = BiomechanicalActuator(cfg.actuator, self.num_envs,
-                                              torch.from_numpy(self.sim.torque_bound).float(), cfg.sim.dt)
         self._randomize_dynamics()
         self._init_buffers(model)
+        self.actuator = make_actuator(cfg.actuator, self.num_envs, torch.from_numpy(self.sim.torque_bound).float(),
+                                      cfg.sim.dt, self.default_dof_pos)
         self._prepare_reward_functions()
         self.reset_idx(torch.arange(self.num_envs))
         self._refresh_state()
@@ -202,8 +202,9 @@ class LeggedRobot:
         substeps = self.growth.substeps()
         diverged = np.zeros(self.num_envs, dtype=bool)
         for _ in range(substeps):
+            q = torch.nan_to_num(torch.from_numpy(self.sim.qpos[:, 7:]).float(), 0.0, 0.0, 0.0)
             qdot = torch.nan_to_num(torch.from_numpy(self.sim.qvel[:, 6:]).float(), 0.0, 0.0, 0.0)
-            self.sim.ctrl[:] = self.actuator.compute(self.actions, qdot, tau_limit, hold).numpy()
+            self.sim.ctrl[:] = self.actuator.compute(self.actions, q, qdot, tau_limit, hold).numpy()
             diverged |= self.sim.step()
         self.step_dt = substeps * self.cfg.sim.dt
         self._post_physics_step(diverged)

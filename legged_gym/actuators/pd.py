@@ -1,0 +1,47 @@
+"""Joint PD control, the position-based baseline's actuator (legged_gym / unitree_rl_gym's `control_type = "P"`).
+
+The policy's action is a joint-position offset. Per joint and per physics
+substep, with the action held across the substeps of a policy step:
+
+    q_target = q_default + action_scale * a
+    tau      = clip(Kp (q_target - q) - Kd qdot, -bound, bound)
+
+`bound` is the motor's torque bound (its MJCF ctrlrange). The actuator is
+stateless: no activation, smoothing or fatigue (`zeta` stays 0).
+"""
+
+from dataclasses import dataclass
+
+import torch
+
+
+@dataclass
+class PDActuatorCfg:
+    stiffness: float = 20.0  # Kp [N m/rad]
+    damping: float = 0.5  # Kd [N m s/rad]
+    action_scale: float = 0.25  # [rad] per unit of action
+
+
+class PDActuator:
+    """Batched PD law, `(num_envs, num_joints)` torch tensors; the interface of `BiomechanicalActuator`."""
+
+    def __init__(self, cfg: PDActuatorCfg, num_envs: int, torque_bound: torch.Tensor, dt: float,
+                 default_dof_pos: torch.Tensor):
+        self.cfg = cfg
+        self.dt = dt
+        self.torque_bound = torque_bound
+        self.default_dof_pos = default_dof_pos
+        self.zeta = torch.zeros(num_envs, torque_bound.shape[0])  # no fatigue: observed as zeros
+        self.tau = torch.zeros(num_envs, torque_bound.shape[0])
+
+    def reset(self, env_ids: torch.Tensor, zeta0: torch.Tensor) -> None:
+        self.tau[env_ids] = 0.0
+
+    def compute(self, action: torch.Tensor, q: torch.Tensor, qdot: torch.Tensor, tau_limit: float,
+                hold: torch.Tensor) -> torch.Tensor:
+        """One substep's torques; `tau_limit` and `hold` belong to the biomechanical model and are unused."""
+        cfg = self.cfg
+        target = self.default_dof_pos + cfg.action_scale * action
+        tau = cfg.stiffness * (target - q) - cfg.damping * qdot
+        self.tau = torch.clamp(tau, -self.torque_bound, self.torque_bound)
+        return self.tau
