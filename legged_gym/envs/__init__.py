@@ -1,11 +1,13 @@
-"""Registered tasks: go2_sata, the paper's two ablations, go2_sata_turning (not the paper) and go2_sata_fast
-(the paper's method with its growth compressed 4x)."""
+"""Registered tasks: go2_sata, the paper's two ablations, go2_sata_turning (not the paper), go2_sata_fast
+(the paper's method with its growth compressed 4x) and go2_position (the position-based baseline)."""
 
 from dataclasses import dataclass, field
 
 from legged_gym.actuators import BiomechanicalActuatorCfg
 from legged_gym.envs.base.legged_robot_config import CommandsCfg, RewardScalesCfg, RewardsCfg
 from legged_gym.envs.base.legged_robot_ppo_config import LeggedRobotPPOCfg
+from legged_gym.envs.go2.go2_position import Go2Position
+from legged_gym.envs.go2.go2_position_config import Go2PositionCfg
 from legged_gym.envs.go2.go2_sata import Go2Sata
 from legged_gym.envs.go2.go2_sata_config import Go2SataCfg
 from legged_gym.schedules import GrowthCfg
@@ -46,3 +48,4 @@ task_registry.register("go2_sata_no_biomech", Go2Sata, Go2SataNoBiomechCfg, Legg
 task_registry.register("go2_sata_no_growth", Go2Sata, Go2SataNoGrowthCfg, LeggedRobotPPOCfg)
 task_registry.register("go2_sata_turning", Go2Sata, Go2SataTurningCfg, LeggedRobotPPOCfg)
 task_registry.register("go2_sata_fast", Go2Sata, Go2SataFastCfg, LeggedRobotPPOCfg)
+task_registry.register("go2_position", Go2Position, Go2PositionCfg, LeggedRobotPPOCfg)

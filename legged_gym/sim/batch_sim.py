@@ -101,6 +101,9 @@ class BatchSim:
         self.qvel = self.batch.bind("qvel")
         self.ctrl = self.batch.bind("ctrl")
         self.sensordata = self.batch.bind("sensordata")
+        # (num_envs, nbody, 6) external (contact) wrench per body, [torque, force] in the world frame; MuJoCo
+        # computes it for the IMU's accelerometer anyway
+        self.cfrc_ext = self.batch.bind("cfrc_ext")
         self.qpos_adr = np.array([model.joint(n).qposadr[0] for n in joint_names])
         # the state is read as qpos[7:] / qvel[6:] in motor order: the free joint first, then the motors' joints
         if not np.array_equal(self.qpos_adr, np.arange(7, 7 + len(joint_names))):

@@ -296,6 +296,8 @@ class LeggedRobot:
             term = fn() * self.reward_scales[name]
             self.rew_buf += term
             self.episode_sums[name] += term
+        if self.cfg.rewards.only_positive:
+            self.rew_buf.clamp_(min=0.0)
 
     # ----- resets -----------------------------------------------------------------------------
     def reset_idx(self, env_ids: torch.Tensor) -> None:

@@ -131,6 +131,7 @@ class RewardsCfg:
     form: str = "paper"  # "paper" or "release": tracking-x and base-height posture forms
     base_height_target: float = 0.3  # [m] h_t
     tracking_sharpness: float = 4.0  # phi(x) = exp(-sharpness |x|)
+    only_positive: bool = False  # clip the summed reward at 0 (legged_gym's only_positive_rewards)
 
 
 @dataclass

@@ -63,3 +63,13 @@ class Go2Robot(LeggedRobot):
         """Append a [q, qdot, acc, w, g] frame to the estimator history; fresh envs fill it with the frame."""
         self.history = torch.cat([self.history[:, 1:], frame[:, None]], 1)
         self.history[self.fresh] = frame[self.fresh, None]
+
+    # ----- quantities several tasks' rewards share ---------------------------------------------
+    def _soft_limit_violation(self):
+        """Summed distance [rad] of the joints beyond their soft limits."""
+        lo, hi = self.soft_dof_limits.unbind(1)
+        return ((lo - self.dof_pos).clamp(min=0) + (self.dof_pos - hi).clamp(min=0)).sum(1)
+
+    def _joint_acceleration_sq(self):
+        """Summed squared joint accelerations [rad^2/s^4] over the last policy step."""
+        return ((self.last_dof_vel - self.dof_vel) / self.step_dt).square().sum(1)

@@ -80,11 +80,10 @@ class Go2Sata(Go2Robot):
         return self.base_lin_vel[:, 2].square()
 
     def _reward_joint_limits(self):
-        lo, hi = self.soft_dof_limits.unbind(1)
-        return ((lo - self.dof_pos).clamp(min=0) + (self.dof_pos - hi).clamp(min=0)).sum(1)
+        return self._soft_limit_violation()
 
     def _reward_fatigue(self):
         return (self.actuator.zeta * (self.actions * self.cfg.actuator.kappa).abs()).sum(1)
 
     def _reward_joint_acc(self):
-        return ((self.last_dof_vel - self.dof_vel) / self.step_dt).square().sum(1)
+        return self._joint_acceleration_sq()

@@ -1,0 +1,133 @@
+"""The go2_position task: legged_gym's position-based Go2, the baseline SATA is measured against.
+
+Observation (legged_gym's 48 values, its scales and noise):
+    [v (3), w (3), g (3), cmd (3), q - q_default (12), qdot (12), last action (12)]
+v is the simulator's velocity in training and the fitted estimator's at
+deployment, as for go2_sata (`estimator_history` is the same 11 frames). The
+action is a joint-position offset for the PD actuator (`actuators/pd.py`).
+Rewards are legged_gym's, each a `_reward_<name>` weighted by
+`rewards.scales` x the policy period, the sum clipped at zero. Contacts come
+from MuJoCo's per-body external forces: feet for the air time, thighs and
+calves for the collision penalty, the base for termination.
+"""
+
+import torch
+
+from legged_gym.envs.go2.go2_robot import Go2Robot
+
+CONTACT_N = 1.0  # [N] a foot or base touches above this (legged_gym)
+COLLISION_N = 0.1  # [N] a penalized body collides above this (legged_gym)
+
+
+class Go2Position(Go2Robot):
+    def _default_joint_pos(self, joint_names, standing: bool = False):
+        """legged_gym's Go2 pose, for the observation reference, the PD target at zero action and resets."""
+        ip = self.cfg.init_state
+        def default(name):
+            if "hip" in name:
+                return ip.hip if name[1] == "L" else -ip.hip
+            if "thigh" in name:
+                return ip.stand_thigh if name.startswith("F") else ip.rear_stand_thigh
+            return ip.stand_calf
+        return torch.tensor([default(n) for n in joint_names])
+
+    # ----- buffers and contacts ----------------------------------------------------------------
+    def _init_buffers(self, model):
+        a = self.cfg.asset
+        names = [model.body(i).name for i in range(model.nbody)]
+        self.feet = [names.index(n) for n in a.foot_bodies]
+        self.penalized_bodies = [i for i, n in enumerate(names) if any(p in n for p in a.penalize_contacts_on)]
+        self.termination_bodies = [i for i, n in enumerate(names) if any(p in n for p in a.terminate_after_contacts_on)]
+        super()._init_buffers(model)
+        s, nz = self.cfg.obs_scales, self.cfg.noise
+        j = self.num_actions
+        self.obs_scale = torch.cat([torch.full((3,), s.lin_vel), torch.full((3,), s.ang_vel), torch.ones(3),
+                                    torch.tensor(s.commands), torch.full((j,), s.dof_pos),
+                                    torch.full((j,), s.dof_vel), torch.ones(j)])
+        self.noise_scale = nz.noise_level * torch.cat([
+            torch.full((3,), nz.lin_vel), torch.full((3,), nz.ang_vel), torch.full((3,), nz.gravity),
+            torch.zeros(3), torch.full((j,), nz.dof_pos), torch.full((j,), nz.dof_vel),
+            torch.zeros(j)]) * self.obs_scale
+        self.num_obs = self.obs_scale.shape[0]
+        self.policy_obs = torch.zeros(self.num_envs, self.num_obs)
+        self.last_actions = torch.zeros(self.num_envs, j)
+        self.feet_air_time = torch.zeros(self.num_envs, len(self.feet))
+        self.last_contacts = torch.zeros(self.num_envs, len(self.feet), dtype=torch.bool)
+        self.first_contact = torch.zeros_like(self.last_contacts)
+        self.touchdown_air_time = torch.zeros_like(self.feet_air_time)
+
+    def _refresh_state(self):
+        super()._refresh_state()
+        force = torch.tensor(self.sim.cfrc_ext[:, :, 3:], dtype=torch.float32)
+        self.contact_forces = torch.nan_to_num(force, 0.0, 0.0, 0.0)
+
+    def _reset_observation_state(self, env_ids):
+        super()._reset_observation_state(env_ids)
+        self.last_actions[env_ids] = 0.0
+        self.feet_air_time[env_ids] = 0.0
+        self.last_contacts[env_ids] = False
+
+    def check_termination(self):
+        super().check_termination()
+        touched = (self.contact_forces[:, self.termination_bodies].norm(dim=-1) > CONTACT_N).any(1)
+        self.termination_flags["base_contact"] = touched
+        self.reset_buf |= touched
+
+    def compute_reward(self):
+        self._track_feet()
+        super().compute_reward()
+
+    def _track_feet(self):
+        """legged_gym's air-time bookkeeping: a touchdown is a foot in contact (this step or the last) after
+        time in the air; its air time is kept for the reward, then cleared."""
+        contact = self.contact_forces[:, self.feet, 2] > CONTACT_N
+        touching = contact | self.last_contacts
+        self.last_contacts = contact
+        self.first_contact = (self.feet_air_time > 0) & touching
+        self.feet_air_time += self.step_dt
+        self.touchdown_air_time = self.feet_air_time * self.first_contact
+        self.feet_air_time = self.feet_air_time * ~touching
+
+    # ----- observations -------------------------------------------------------------------------
+    def compute_observations(self):
+        clean = torch.cat([self.base_lin_vel, self.base_ang_vel, self.projected_gravity, self.commands,
+                           self.dof_pos - self.default_dof_pos, self.dof_vel, self.actions], 1) * self.obs_scale
+        j = self.num_actions
+        self._observe(clean, q=slice(12, 12 + j), qdot=slice(12 + j, 12 + 2 * j), w=slice(3, 6), g=slice(6, 9))
+        self.last_actions = self.actions.clone()
+
+    # ----- rewards (legged_gym's) ----------------------------------------------------------------
+    def _reward_tracking_lin_vel(self):
+        error = (self.commands[:, :2] - self.base_lin_vel[:, :2]).square().sum(1)
+        return torch.exp(-error / self.cfg.rewards.tracking_sigma)
+
+    def _reward_tracking_ang_vel(self):
+        error = (self.commands[:, 2] - self.base_ang_vel[:, 2]).square()
+        return torch.exp(-error / self.cfg.rewards.tracking_sigma)
+
+    def _reward_lin_vel_z(self):
+        return self.base_lin_vel[:, 2].square()
+
+    def _reward_ang_vel_xy(self):
+        return self.base_ang_vel[:, :2].square().sum(1)
+
+    def _reward_torques(self):
+        return self.actuator.tau.square().sum(1)
+
+    def _reward_dof_acc(self):
+        return self._joint_acceleration_sq()
+
+    def _reward_feet_air_time(self):
+        """Steps of more than `feet_air_time_target` seconds pay, shorter ones cost; only when told to move."""
+        moving = self.commands[:, :2].norm(dim=1) > 0.1
+        target = self.cfg.rewards.feet_air_time_target
+        return ((self.touchdown_air_time - target) * self.first_contact).sum(1) * moving
+
+    def _reward_collision(self):
+        return (self.contact_forces[:, self.penalized_bodies].norm(dim=-1) > COLLISION_N).sum(1).float()
+
+    def _reward_action_rate(self):
+        return (self.last_actions - self.actions).square().sum(1)
+
+    def _reward_dof_pos_limits(self):
+        return self._soft_limit_violation()
