@@ -39,17 +39,7 @@ class Go2Position(Go2Robot):
         self.penalized_bodies = [i for i, n in enumerate(names) if any(p in n for p in a.penalize_contacts_on)]
         self.termination_bodies = [i for i, n in enumerate(names) if any(p in n for p in a.terminate_after_contacts_on)]
         super()._init_buffers(model)
-        s, nz = self.cfg.obs_scales, self.cfg.noise
         j = self.num_actions
-        self.obs_scale = torch.cat([torch.full((3,), s.lin_vel), torch.full((3,), s.ang_vel), torch.ones(3),
-                                    torch.tensor(s.commands), torch.full((j,), s.dof_pos),
-                                    torch.full((j,), s.dof_vel), torch.ones(j)])
-        self.noise_scale = nz.noise_level * torch.cat([
-            torch.full((3,), nz.lin_vel), torch.full((3,), nz.ang_vel), torch.full((3,), nz.gravity),
-            torch.zeros(3), torch.full((j,), nz.dof_pos), torch.full((j,), nz.dof_vel),
-            torch.zeros(j)]) * self.obs_scale
-        self.num_obs = self.obs_scale.shape[0]
-        self.policy_obs = torch.zeros(self.num_envs, self.num_obs)
         self.last_actions = torch.zeros(self.num_envs, j)
         self.feet_air_time = torch.zeros(self.num_envs, len(self.feet))
         self.last_contacts = torch.zeros(self.num_envs, len(self.feet), dtype=torch.bool)
@@ -89,11 +79,10 @@ class Go2Position(Go2Robot):
         self.feet_air_time = self.feet_air_time * ~touching
 
     # ----- observations -------------------------------------------------------------------------
+    OBS_LAYOUT = ("v", "w", "g", "cmd", "q - q_default", "qdot", "last_action")
+
     def compute_observations(self):
-        clean = torch.cat([self.base_lin_vel, self.base_ang_vel, self.projected_gravity, self.commands,
-                           self.dof_pos - self.default_dof_pos, self.dof_vel, self.actions], 1) * self.obs_scale
-        j = self.num_actions
-        self._observe(clean, q=slice(12, 12 + j), qdot=slice(12 + j, 12 + 2 * j), w=slice(3, 6), g=slice(6, 9))
+        super().compute_observations()
         self.last_actions = self.actions.clone()
 
     # ----- rewards (legged_gym's) ----------------------------------------------------------------

@@ -25,29 +25,12 @@ class Go2Sata(Go2Robot):
             return thigh if "thigh" in name else calf
         return torch.tensor([default(n) for n in joint_names])
 
-    # ----- observations -------------------------------------------------------------------------
+    OBS_LAYOUT = ("v", "w", "g", "q - q_default", "qdot", "cmd", "tau", "zeta")
+
     def _init_buffers(self, model):
         if self.cfg.rewards.form not in ("paper", "release"):
             raise ConfigError(f"rewards.form must be 'paper' or 'release', got '{self.cfg.rewards.form}'.")
         super()._init_buffers(model)
-        s, nz = self.cfg.obs_scales, self.cfg.noise
-        j = self.num_actions
-        self.obs_scale = torch.cat([torch.full((3,), s.lin_vel), torch.full((3,), s.ang_vel), torch.ones(3),
-                                    torch.full((j,), s.dof_pos), torch.full((j,), s.dof_vel),
-                                    torch.tensor(s.commands), torch.ones(2 * j)])
-        self.noise_scale = nz.noise_level * torch.cat([
-            torch.full((3,), nz.lin_vel), torch.full((3,), nz.ang_vel), torch.full((3,), nz.gravity),
-            torch.full((j,), nz.dof_pos), torch.full((j,), nz.dof_vel), torch.zeros(3 + j),
-            torch.full((j,), nz.fatigue)]) * self.obs_scale
-        self.num_obs = self.obs_scale.shape[0]
-        self.policy_obs = torch.zeros(self.num_envs, self.num_obs)
-
-    def compute_observations(self):
-        clean = torch.cat([self.base_lin_vel, self.base_ang_vel, self.projected_gravity,
-                           self.dof_pos - self.default_dof_pos, self.dof_vel, self.commands,
-                           self.actuator.tau, self.actuator.zeta], 1) * self.obs_scale
-        j = self.num_actions
-        self._observe(clean, q=slice(9, 9 + j), qdot=slice(9 + j, 9 + 2 * j), w=slice(3, 6), g=slice(6, 9))
 
     # ----- rewards: phi(x) = exp(-4 |x|); weights x dt come from the config -----------------------
     def _phi(self, x):
