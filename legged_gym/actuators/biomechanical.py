@@ -68,3 +68,20 @@ class BiomechanicalActuator:
         if cfg.fatigue:
             self.zeta = (self.zeta + self.tau.abs() * self.dt) * cfg.beta
         return self.tau
+
+    def torque_request(self, action: torch.Tensor) -> torch.Tensor:
+        """The policy's request in torque units, kappa a (what the paper plots against tau)."""
+        return action * self.cfg.kappa
+
+    def deploy_spec(self, tau_limit: float) -> dict:
+        """What a robot-side implementation needs, for deploy.json (at the deployed torque limit)."""
+        cfg = self.cfg
+        return {"type": "biomechanical",
+                "equations": ["alpha_cur = tanh(a * kappa / tau_limit)",
+                              "alpha = gamma * alpha_cur + (1 - gamma) * alpha_prev",
+                              "tau = clip(tau_limit * alpha * (1 - sign(alpha) * qdot / qdot_limit), -torque_bound, torque_bound)",
+                              "zeta = (zeta_prev + |tau| * sim_dt) * beta"],
+                "stages": {"activation": cfg.activation, "smoothing": cfg.smoothing, "hill": cfg.hill,
+                           "fatigue": cfg.fatigue},
+                "kappa": cfg.kappa, "gamma": cfg.gamma, "beta": cfg.beta, "tau_limit": tau_limit,
+                "qdot_limit": self.qdot_limit.tolist(), "torque_bound": self.torque_bound.tolist()}

@@ -45,3 +45,16 @@ class PDActuator:
         tau = cfg.stiffness * (target - q) - cfg.damping * qdot
         self.tau = torch.clamp(tau, -self.torque_bound, self.torque_bound)
         return self.tau
+
+    def torque_request(self, action: torch.Tensor) -> torch.Tensor:
+        """The policy's request in torque units: the stiffness torque of its target offset, Kp x scale x a."""
+        return action * (self.cfg.stiffness * self.cfg.action_scale)
+
+    def deploy_spec(self, tau_limit: float) -> dict:
+        """What a robot-side implementation needs, for deploy.json (`tau_limit` does not apply)."""
+        cfg = self.cfg
+        return {"type": "pd",
+                "equations": ["q_target = default_joint_pos + action_scale * a",
+                              "tau = clip(stiffness * (q_target - q) - damping * qdot, -torque_bound, torque_bound)"],
+                "stiffness": cfg.stiffness, "damping": cfg.damping, "action_scale": cfg.action_scale,
+                "torque_bound": self.torque_bound.tolist()}

@@ -4,11 +4,11 @@
     python legged_gym/scripts/deploy_mujoco.py --pretrained          # the shipped go2_sata policy
 
 Uses only numpy, mujoco and the TorchScript file of the export; everything it
-needs (observation layout and scales, the biomechanical model's constants,
+needs (observation layout and scales, the actuator's equations and constants,
 joint order, default pose, rates, the scene) comes from the export's
 deploy.json, so it doubles as a reference for a robot-side implementation.
-The robot starts lying flat, as in training. Prints the same summary table as
-play.py.
+The robot starts as in training: lying flat in the default pose (go2_sata), or
+standing in it (go2_position). Prints the same summary table as play.py.
 """
 
 import argparse
@@ -88,7 +88,7 @@ class Summary:
         return "\n".join(rows)
 
 
-class Actuator:
+class BiomechanicalActuator:
     """The biomechanical model as deploy.json describes it (one robot)."""
 
     def __init__(self, spec: dict):
@@ -99,7 +99,7 @@ class Actuator:
         self.dt = spec["control"]["sim_dt"]
         self.alpha = self.tau = self.zeta = np.zeros(len(self.bound))
 
-    def step(self, action: np.ndarray, qdot: np.ndarray) -> np.ndarray:
+    def step(self, action: np.ndarray, q: np.ndarray, qdot: np.ndarray) -> np.ndarray:
         drive = action * self.kappa / self.tau_limit
         alpha = np.tanh(drive) if self.stages["activation"] else drive
         if self.stages["smoothing"]:
@@ -112,6 +112,24 @@ class Actuator:
         if self.stages["fatigue"]:
             self.zeta = (self.zeta + np.abs(self.tau) * self.dt) * self.beta
         return self.tau
+
+
+class PDActuator:
+    """The PD law as deploy.json describes it (one robot); no fatigue."""
+
+    def __init__(self, spec: dict):
+        a = spec["actuator"]
+        self.kp, self.kd, self.scale = a["stiffness"], a["damping"], a["action_scale"]
+        self.q0, self.bound = np.array(spec["default_joint_pos"]), np.array(a["torque_bound"])
+        self.tau = self.zeta = np.zeros(len(self.bound))
+
+    def step(self, action: np.ndarray, q: np.ndarray, qdot: np.ndarray) -> np.ndarray:
+        target = self.q0 + self.scale * action
+        self.tau = np.clip(self.kp * (target - q) - self.kd * qdot, -self.bound, self.bound)
+        return self.tau
+
+
+ACTUATORS = {"biomechanical": BiomechanicalActuator, "pd": PDActuator}
 
 
 def body_frame(quat: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -133,14 +151,14 @@ def rollout(export_dir: Path, command, seconds: float) -> Summary:
     qadr = [model.joint(n).qposadr[0] for n in spec["joint_names"]]
     dadr = [model.joint(n).dofadr[0] for n in spec["joint_names"]]
     acc_adr = model.sensor("imu_acc").adr[0]
-    lowest = _lying_height(model, data, qadr, q0)
+    lowest = _lowest_height(model, data, qadr, q0)
     data.qpos[2], data.qpos[qadr] = lowest, q0
     mujoco.mj_forward(model, data)
-    actuator = Actuator(spec)
+    actuator = ACTUATORS[spec["actuator"].get("type", "biomechanical")](spec)  # exports before PD: no type
     sim_dt, f = spec["control"]["sim_dt"], spec["control"]["policy_frequency"]
     substeps = max(int(round(1.0 / (f * sim_dt))), 1)
     cmd = np.asarray(command, dtype=np.float64)
-    history = None
+    history, action = None, np.zeros(len(q0))
     summary = Summary(robots=1, seconds=seconds)
     falls = FallDetector(1, sim_dt * substeps)
     for _ in range(int(round(seconds * f))):
@@ -151,14 +169,15 @@ def rollout(export_dir: Path, command, seconds: float) -> Summary:
         frame = np.concatenate([q * sc["q - q_default"], qdot * sc["qdot"], data.sensordata[acc_adr:acc_adr + 3] * sc["acc"],
                                 w * sc["w"], g])
         history = np.tile(frame, (o["history_length"], 1)) if history is None else np.vstack([history[1:], frame])
-        obs = np.concatenate([w * sc["w"], g, q * sc["q - q_default"], qdot * sc["qdot"], cmd * np.array(sc["cmd"]),
-                              actuator.tau, actuator.zeta]).clip(-o["clip"], o["clip"])
+        sources = {"w": w, "g": g, "q - q_default": q, "qdot": qdot, "cmd": cmd, "tau": actuator.tau,
+                   "zeta": actuator.zeta, "last_action": action}
+        obs = np.concatenate([sources[n] * np.asarray(sc[n]) for n in o["layout"]]).clip(-o["clip"], o["clip"])
         with torch.no_grad():
             hist_t = torch.tensor(history.reshape(1, -1), dtype=torch.float32)
             action = policy(torch.tensor(obs[None], dtype=torch.float32), hist_t)[0].numpy()
             v_est = policy.estimator(hist_t)[0].numpy()
         for _ in range(substeps):
-            data.ctrl[:] = actuator.step(action, data.qvel[dadr])
+            data.ctrl[:] = actuator.step(action, data.qpos[qadr], data.qvel[dadr])
             mujoco.mj_step(model, data)
         flipped = body_frame(data.qpos[3:7], np.array([0.0, 0.0, -1.0]))[2] > 0
         falls.update(np.array([data.qpos[2]]), np.array([flipped]))
@@ -168,8 +187,9 @@ def rollout(export_dir: Path, command, seconds: float) -> Summary:
     return summary
 
 
-def _lying_height(model, data, qadr, q0) -> float:
-    """Lowest base height at which no geom touches the floor (the robot then lies flat)."""
+def _lowest_height(model, data, qadr, q0) -> float:
+    """Lowest base height at which no geom touches the floor in the default pose: lying flat in go2_sata's,
+    standing on its feet in go2_position's."""
     for z in np.arange(0.08, 0.4, 0.002):
         data.qpos[:] = model.qpos0
         data.qpos[2], data.qpos[qadr] = z, q0

@@ -176,7 +176,7 @@ def run(env, policy, args, summary: Summary, trace: dict, video=None, viewer=Non
         vel = torch.stack([env.base_lin_vel[:, 0], env.base_lin_vel[:, 1], env.base_ang_vel[:, 2]], 1)
         summary.add(env.commands.numpy(), vel.numpy(), env.actuator.tau.numpy(), env.actuator.zeta.numpy(),
                     (v_est.cpu() - true_v).norm(dim=1).numpy())
-        for key, value in (("t", t), ("action", actions[0, :3].cpu() * env.cfg.actuator.kappa),
+        for key, value in (("t", t), ("action", env.actuator.torque_request(actions[0, :3].cpu())),
                            ("tau", env.actuator.tau[0, :3]), ("qdot", env.dof_vel[0, :3]),
                            ("zeta", env.actuator.zeta[0, :3])):
             trace.setdefault(key, []).append(np.asarray(value))
@@ -189,15 +189,16 @@ def run(env, policy, args, summary: Summary, trace: dict, video=None, viewer=Non
 
 
 def plot_leg(trace: dict, path: str, joint_names) -> None:
-    """The paper's "stomp" style traces for one leg: kappa a vs tau, joint velocity, fatigue."""
+    """The paper's "stomp" style traces for one leg: the policy's torque request (SATA: kappa a) vs tau,
+    joint velocity, fatigue."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     t = np.array(trace["t"])
     fig, axes = plt.subplots(3, 3, figsize=(12, 7), sharex=True)
     for j in range(3):
-        axes[0, j].plot(t, np.array(trace["action"])[:, j], label="kappa a (policy)", alpha=0.7)
-        axes[0, j].plot(t, np.array(trace["tau"])[:, j], label="tau (after biomechanical model)")
+        axes[0, j].plot(t, np.array(trace["action"])[:, j], label="policy's request (SATA: kappa a)", alpha=0.7)
+        axes[0, j].plot(t, np.array(trace["tau"])[:, j], label="tau (after the actuator)")
         axes[0, j].set_title(joint_names[j])
         axes[1, j].plot(t, np.array(trace["qdot"])[:, j], color="tab:green")
         axes[2, j].plot(t, np.array(trace["zeta"])[:, j], color="tab:red")

@@ -1,17 +1,18 @@
-"""Export a trained go2_sata policy for deployment: one graph plus everything a robot needs.
+"""Export a trained Go2 policy for deployment: one graph plus everything a robot needs.
 
 The deployable policy is the estimator and the actor as one graph:
 
-    inputs   obs      (1, 57)   the policy observation without its first 3 values (v):
-                                [w, g, q - q_default, qdot, cmd, tau, zeta], scaled
-             history  (1, 363)  11 frames of [q - q_default, qdot, acc x 0.1, w, g], scaled, oldest first
-    output   action   (1, 12)   the torque request a, BEFORE the biomechanical model
+    inputs   obs      (1, n - 3) the policy observation without its first 3 values (v), scaled, in the
+                                 task's layout (go2_sata: [w, g, q - q_default, qdot, cmd, tau, zeta], 57;
+                                 go2_position: [w, g, cmd, q - q_default, qdot, last_action], 45)
+             history  (1, 363)   11 frames of [q - q_default, qdot, acc x 0.1, w, g], scaled, oldest first
+    output   action   (1, 12)    the action BEFORE the actuator (a torque request, or a position offset)
 
-The biomechanical model (activation, smoothing, Hill, fatigue) stays outside
-the graph because it runs at the physics rate with joint velocities the policy
-does not see; `deploy.json` gives its equations' constants, with the joint
-order, default pose, observation layout and scales, and the control rates.
-`scene.xml` is the Go2 on flat ground with the task's joint limits.
+The actuator (the biomechanical model, or the PD law) stays outside the graph
+because it runs at the physics rate on joint states the policy does not see;
+`deploy.json` gives its equations and constants, with the joint order, default
+pose, observation layout and scales, and the control rates. `scene.xml` is the
+Go2 on flat ground with the task's joint limits.
 """
 
 import copy
@@ -26,7 +27,6 @@ from legged_gym.sim.batch_sim import build_spec, set_joint_ranges
 from legged_gym.sim.terrain import Terrain, TerrainCfg
 from legged_gym.utils.config import ConfigError
 
-OBS_LAYOUT = ["w", "g", "q - q_default", "qdot", "cmd", "tau", "zeta"]
 HISTORY_FRAME = ["q - q_default", "qdot", "acc", "w", "g"]
 
 
@@ -71,36 +71,27 @@ class ExportedPolicy:
 
 def deploy_spec(env) -> dict:
     cfg = env.cfg
-    s, a = cfg.obs_scales, cfg.actuator
-    j = env.num_actions
+    s = cfg.obs_scales
+    layout = list(env.OBS_LAYOUT[1:])  # v comes from the estimator
+    scales = env.observation_scales()
     return {
         "task": cfg.name,
         "policy": {"torchscript": "policy.pt", "onnx": "policy.onnx",
-                   "inputs": {"obs": 57, "history": env.history.shape[1] * env.history.shape[2]},
-                   "output": "action a: torque request before the biomechanical model"},
+                   "inputs": {"obs": env.num_obs - 3, "history": env.history.shape[1] * env.history.shape[2]},
+                   "output": f"action a, before the {env.actuator.deploy_spec(0.0)['type']} actuator"},
         "joint_names": env.joint_names,
         "default_joint_pos": env.default_dof_pos.tolist(),
         "observation": {
-            "layout": OBS_LAYOUT,
-            "scales": {"w": s.ang_vel, "g": 1.0, "q - q_default": s.dof_pos, "qdot": s.dof_vel,
-                       "cmd": list(s.commands), "tau": 1.0, "zeta": 1.0, "acc": ACC_SCALE},
+            "layout": layout,
+            "scales": {name: scales[name] for name in layout} | {"acc": ACC_SCALE},
             "velocity_scale": s.lin_vel,
             "clip": s.clip_observations,
             "history_length": env.history.shape[1],
             "history_frame": HISTORY_FRAME,
         },
-        "actuator": {
-            "equations": ["alpha_cur = tanh(a * kappa / tau_limit)",
-                          "alpha = gamma * alpha_cur + (1 - gamma) * alpha_prev",
-                          "tau = clip(tau_limit * alpha * (1 - sign(alpha) * qdot / qdot_limit), -torque_bound, torque_bound)",
-                          "zeta = (zeta_prev + |tau| * sim_dt) * beta"],
-            "stages": {"activation": a.activation, "smoothing": a.smoothing, "hill": a.hill, "fatigue": a.fatigue},
-            "kappa": a.kappa, "gamma": a.gamma, "beta": a.beta,
-            "tau_limit": cfg.growth.tau_end,
-            "qdot_limit": list(a.qdot_limit) * (j // 3),
-            "torque_bound": env.sim.torque_bound.tolist(),
-        },
+        "actuator": env.actuator.deploy_spec(cfg.growth.tau_end),
         "control": {"sim_dt": cfg.sim.dt, "policy_frequency": cfg.growth.f_end},
+        "start": "standing" if cfg.init_state.standing_fraction >= 1.0 else "lying",
         "scene": "scene.xml",
     }
 
