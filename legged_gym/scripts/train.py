@@ -40,6 +40,8 @@ def setup(args):
     train_cfg = task_registry.get_train_cfg(args.task)
     cli.apply_args(args, env_cfg, train_cfg)
     if args.max_iterations is not None:
+        if args.max_iterations < 1:
+            raise ConfigError(f"--max_iterations must be at least 1, got {args.max_iterations}.")
         train_cfg.runner.max_iterations = args.max_iterations
     device = resolve_device(args.rl_device)
     experiment = train_cfg.runner.experiment_name

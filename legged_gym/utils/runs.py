@@ -2,6 +2,8 @@
 
 import pickle
 import re
+import sys
+import zipfile
 from datetime import datetime
 from pathlib import Path
 from typing import Optional
@@ -59,11 +61,24 @@ def find_checkpoint(root: Path, experiment: str, load_run: Optional[str] = None,
     if not found:
         raise ConfigError(f"Run {run} has no model_*.pt checkpoint. Pick another with --load_run.")
     if checkpoint in (None, -1):
-        return found[max(found)]
+        return newest_readable(found)
     if checkpoint not in found:
         raise ConfigError(f"Checkpoint model_{checkpoint}.pt not in {run}. Available: "
                           f"{', '.join(str(i) for i in sorted(found))}.")
     return found[checkpoint]
+
+
+def newest_readable(found: dict[int, Path]) -> Path:
+    """The newest checkpoint whose archive opens; a truncated one (a run killed while saving) is skipped
+    with a warning."""
+    for iteration in sorted(found, reverse=True):
+        path = found[iteration]
+        try:
+            with zipfile.ZipFile(path):
+                return path
+        except (zipfile.BadZipFile, OSError) as err:
+            print(f"warning: skipping unreadable checkpoint {path} ({err})", file=sys.stderr)
+    raise ConfigError(f"No readable checkpoint in {path.parent}. Pick another run with --load_run.")
 
 
 def resolve_device(name: str) -> str:
@@ -88,8 +103,8 @@ def load_checkpoint(runner, path: Path) -> None:
         if any(key in str(err) for key in ("size mismatch", "Missing key", "Unexpected key")):
             raise ConfigError(f"Checkpoint {path} does not fit this task's networks (trained on another task or "
                               f"observation layout). Pick a run of this task with --load_run.") from None
-        raise
-    except (EOFError, OSError, KeyError, pickle.UnpicklingError) as err:
+        raise ConfigError(f"Cannot read checkpoint {path} ({err}). Pick another with --checkpoint.") from None
+    except (EOFError, OSError, KeyError, ValueError, pickle.UnpicklingError, zipfile.BadZipFile) as err:
         raise ConfigError(f"Cannot read checkpoint {path} ({err}). Pick another with --checkpoint.") from None
 
 

@@ -169,3 +169,18 @@ def test_learning_curves_join_a_resumed_run_without_repeating_iterations(log_roo
     once, twice = plot_curves.read_scalars([run_dir]), plot_curves.read_scalars([run_dir, run_dir])
     assert once["Growth/G"][0] == [0, 1]
     assert twice == once
+
+
+def test_truncated_checkpoints_are_skipped_or_named(log_root, tmp_path, capsys):
+    import shutil
+    (run,) = (log_root / "go2_sata").iterdir()
+    copy = tmp_path / "go2_sata" / run.name
+    shutil.copytree(run, copy, ignore=shutil.ignore_patterns("exported", "*.mp4"))
+    newest = copy / "model_1.pt"
+    newest.write_bytes(newest.read_bytes()[:1000])  # a run killed while saving
+    args = ["--task", "go2_sata", "--log_root", str(tmp_path), "--num_envs", "1", "--sim_threads", "1",
+            "--seconds", "0.1"]
+    assert play.main(args) == 0  # the newest readable one
+    assert "skipping unreadable checkpoint" in capsys.readouterr().err
+    assert play.main([*args, "--checkpoint", "1"]) == 2
+    assert "Cannot read checkpoint" in capsys.readouterr().err

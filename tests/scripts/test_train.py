@@ -94,3 +94,10 @@ def test_ctrl_c_keeps_a_checkpoint(tmp_path, monkeypatch):
     run_dir = only_run(tmp_path)
     assert (run_dir / "model_0.pt").exists()
     torch.load(run_dir / "model_0.pt", weights_only=False)
+
+
+@pytest.mark.parametrize("value", ["0", "-5"])
+def test_max_iterations_below_one_is_a_clear_error_and_makes_no_run(tmp_path, capsys, value):
+    assert run(tmp_path, "--max_iterations", value) == 2
+    assert "--max_iterations must be at least 1" in capsys.readouterr().err
+    assert not (tmp_path / "go2_sata").exists()
