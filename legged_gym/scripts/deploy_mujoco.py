@@ -14,79 +14,17 @@ standing in it (go2_position). Prints the same summary table as play.py.
 import argparse
 import json
 import sys
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import mujoco
 import numpy as np
 import torch
 
+from legged_gym.evaluation.falls import FallDetector
+from legged_gym.evaluation.summary import Summary
+from legged_gym.utils.cli import parse_command
 from legged_gym.utils.config import ConfigError
 from legged_gym.utils.runs import pretrained_policy_dir
-
-FALL_HEIGHT, FALL_SECONDS, STAND_HEIGHT = 0.12, 1.0, 0.2  # [m], [s], [m]
-SETTLE_SECONDS = 0.5  # the spawn drop: heights before this do not count as standing
-
-
-class FallDetector:
-    """Counts robots that fell: flipped, or down (base below 0.12 m for 1 s) after having stood up (0.2 m)."""
-
-    def __init__(self, n: int, dt: float):
-        self.dt = dt
-        self.t = 0.0
-        self.stood = np.zeros(n, dtype=bool)
-        self.low_time = np.zeros(n)
-        self.fallen = np.zeros(n, dtype=bool)
-
-    def update(self, base_height: np.ndarray, flipped: np.ndarray) -> None:
-        self.t += self.dt
-        self.stood |= (base_height > STAND_HEIGHT) & (self.t > SETTLE_SECONDS)
-        self.low_time = np.where(base_height < FALL_HEIGHT, self.low_time + self.dt, 0.0)
-        self.fallen |= flipped | (self.stood & (self.low_time >= FALL_SECONDS))
-
-    @property
-    def count(self) -> int:
-        return int(self.fallen.sum())
-
-
-@dataclass
-class Summary:
-    """Per-step records of a rollout of n robots, and the table both play and deploy print."""
-    cmd: list = field(default_factory=list)  # (n, 3) commanded vx, vy, yaw rate
-    vel: list = field(default_factory=list)  # (n, 3) achieved body vx, vy, yaw rate
-    tau: list = field(default_factory=list)  # (n, 12) motor torques
-    zeta: list = field(default_factory=list)  # (n, 12) fatigue
-    est_err: list = field(default_factory=list)  # (n,) |v_estimate - v| [m/s]
-    falls: int = 0
-    robots: int = 1
-    seconds: float = 0.0
-
-    def add(self, cmd, vel, tau, zeta, est_err):
-        for name, value in zip(("cmd", "vel", "tau", "zeta", "est_err"), (cmd, vel, tau, zeta, est_err)):
-            getattr(self, name).append(np.asarray(value, dtype=np.float64))
-
-    def figures(self, skip_s: float = 2.0) -> dict:
-        """Means over robots and time, after the first `skip_s` seconds (standing up)."""
-        steps = len(self.cmd)
-        start = min(int(steps * skip_s / max(self.seconds, 1e-9)), steps - 1)
-        cmd, vel = np.stack(self.cmd[start:]), np.stack(self.vel[start:])
-        tau = np.abs(np.stack(self.tau))
-        return {"cmd": cmd.mean((0, 1)), "vel": vel.mean((0, 1)), "err": np.abs(vel - cmd).mean((0, 1)),
-                "falls": self.falls, "tau_mean": tau.mean(), "tau_peak": tau.max(),
-                "zeta": np.stack(self.zeta).mean(), "est_err": np.stack(self.est_err).mean()}
-
-    def table(self) -> str:
-        f = self.figures()
-        rows = [f"{'':18}{'vx [m/s]':>10}{'vy [m/s]':>10}{'yaw [rad/s]':>12}",
-                f"{'commanded':18}" + "".join(f"{v:>10.3f}" for v in f["cmd"][:2]) + f"{f['cmd'][2]:>12.3f}",
-                f"{'achieved':18}" + "".join(f"{v:>10.3f}" for v in f["vel"][:2]) + f"{f['vel'][2]:>12.3f}",
-                f"{'tracking error':18}" + "".join(f"{v:>10.3f}" for v in f["err"][:2]) + f"{f['err'][2]:>12.3f}",
-                f"falls: {f['falls']} of {self.robots} robots in {self.seconds:.1f} s",
-                f"torque |tau|: mean {f['tau_mean']:.2f} N m, peak {f['tau_peak']:.2f} N m",
-                f"fatigue zeta: mean {f['zeta']:.3f}",
-                f"estimator error: {f['est_err']:.3f} m/s"]
-        return "\n".join(rows)
-
 
 class BiomechanicalActuator:
     """The biomechanical model as deploy.json describes it (one robot)."""
@@ -197,16 +135,6 @@ def _lowest_height(model, data, qadr, q0) -> float:
         if all(data.contact[i].dist >= 0 for i in range(data.ncon)):
             return float(z)
     return 0.4
-
-
-def parse_command(text: str) -> list[float]:
-    try:
-        values = [float(x) for x in text.split(",")]
-    except ValueError:
-        values = []
-    if len(values) != 3:
-        raise argparse.ArgumentTypeError(f"--command must be vx,vy,yaw (three numbers), got '{text}'")
-    return values
 
 
 def main(argv=None) -> int:

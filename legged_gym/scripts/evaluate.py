@@ -18,9 +18,9 @@ import sys
 import numpy as np
 import torch
 
-from legged_gym.scripts.deploy_mujoco import STAND_HEIGHT, FallDetector
-from legged_gym.scripts.play import add_policy_args, load_exported, load_policy, resolve_pretrained
-from legged_gym.scripts.train import LOG_ROOT
+from legged_gym.evaluation.falls import STAND_HEIGHT, FallDetector
+from legged_gym.evaluation.policies import add_policy_args, load_exported, load_policy, resolve_pretrained
+from legged_gym.utils.runs import LOG_ROOT
 from legged_gym.utils import cli
 from legged_gym.utils.config import ConfigError
 

@@ -27,13 +27,12 @@ import torch
 
 from legged_gym.envs import task_registry
 from legged_gym.learning.estimator import regress, velocity_error
-from legged_gym.scripts.play import (add_policy_args, deployment_runner, load_exported, load_runner,
-                                     resolve_pretrained)
-from legged_gym.scripts.train import LOG_ROOT
+from legged_gym.evaluation.policies import (add_policy_args, deployment_runner, load_exported, load_runner,
+                                          resolve_pretrained)
 from legged_gym.utils import cli
 from legged_gym.utils.config import ConfigError
 from legged_gym.utils.export import export_policy
-from legged_gym.utils.runs import fresh_dir, new_run_dir, resolve_device
+from legged_gym.utils.runs import LOG_ROOT, fresh_dir, new_run_dir, resolve_device
 
 BATCH = 4096  # samples per regression step
 STRIDE = 4  # keep every 4th policy step: neighbouring histories overlap in 10 of 11 frames

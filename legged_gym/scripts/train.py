@@ -11,19 +11,15 @@ Ctrl-C saves a checkpoint of the current iteration before exiting.
 """
 
 import sys
-from pathlib import Path
 
 import torch
 from rsl_rl.runners import OnPolicyRunner
 
-from legged_gym import LEGGED_GYM_ROOT_DIR
 from legged_gym.envs import task_registry
 from legged_gym.utils import cli
 from legged_gym.utils.config import ConfigError, dump_yaml
 from legged_gym.utils.memory import retain_freed_memory
-from legged_gym.utils.runs import find_checkpoint, load_checkpoint, new_run_dir, resolve_device
-
-LOG_ROOT = Path(LEGGED_GYM_ROOT_DIR) / "logs"
+from legged_gym.utils.runs import LOG_ROOT, find_checkpoint, load_checkpoint, new_run_dir, resolve_device
 
 
 def parse_args(argv=None):

@@ -40,3 +40,13 @@ def apply_args(args, env_cfg, train_cfg) -> None:
     train_sets = [s[len("train."):] for s in args.set if s.startswith("train.")]
     apply_overrides(env_cfg, [s for s in args.set if not s.startswith("train.")])
     apply_overrides(train_cfg, train_sets)
+
+
+def parse_command(text: str) -> list[float]:
+    try:
+        values = [float(x) for x in text.split(",")]
+    except ValueError:
+        values = []
+    if len(values) != 3:
+        raise argparse.ArgumentTypeError(f"--command must be vx,vy,yaw (three numbers), got '{text}'")
+    return values

@@ -15,6 +15,7 @@ from legged_gym.utils.config import ConfigError
 
 _MODEL = re.compile(r"model_(\d+)\.pt$")
 PRETRAINED_ROOT = Path(LEGGED_GYM_ROOT_DIR) / "resources" / "policies"
+LOG_ROOT = Path(LEGGED_GYM_ROOT_DIR) / "logs"  # where train.py writes runs by default
 
 
 def new_run_dir(root: Path, experiment: str, run_name: str) -> Path:

@@ -4,6 +4,7 @@ import shutil
 
 import torch
 
+from legged_gym.evaluation import policies
 from legged_gym.scripts import fit_estimator, play
 from legged_gym.utils.runs import checkpoints
 
@@ -15,7 +16,7 @@ def fit_args(root, *extra):
 
 def test_fitting_lowers_the_estimate_error_on_the_collected_rollouts(log_root):
     args = fit_estimator.parse_args(fit_args(log_root))
-    env, runner, _ = play.load_runner(args)
+    env, runner, _ = policies.load_runner(args)
     actor = runner.alg._raw_actor
     history, target = fit_estimator.collect(env, runner.get_inference_policy("cpu"), 0.5)
     before = (actor.estimate_velocity(history) - target).square().mean().item()
@@ -48,7 +49,7 @@ def test_unknown_run_is_a_clear_error(log_root, capsys):
 
 
 def export(log_root, out):
-    env, policy, _ = play.load_policy(play.parse_args(fit_args(log_root)))
+    env, policy, _ = policies.load_policy(play.parse_args(fit_args(log_root)))
     return play.export_policy(policy, env, out)
 
 

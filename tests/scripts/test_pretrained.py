@@ -2,6 +2,9 @@
 
 import pytest
 
+from legged_gym.evaluation import policies
+from legged_gym.evaluation.falls import STAND_HEIGHT
+from legged_gym.evaluation.summary import Summary
 from legged_gym.scripts import deploy_mujoco, evaluate, play
 from legged_gym.utils.runs import PRETRAINED_ROOT
 
@@ -18,23 +21,23 @@ def play_shipped(num_envs: int, overrides=(), task="go2_sata", command="1.0,0,0"
     """4 s of a shipped policy on flat ground at a fixed command: the env and play's summary."""
     args = play.parse_args(["--pretrained", "--task", task, "--num_envs", str(num_envs), "--sim_threads", "1",
                             "--command", command, "--seconds", "4", "--set", "terrain.mesh_type=plane"])
-    play.resolve_pretrained(args)
-    env, policy = play.load_exported(args, overrides)
-    summary = deploy_mujoco.Summary(robots=env.num_envs, seconds=args.seconds)
+    policies.resolve_pretrained(args)
+    env, policy = policies.load_exported(args, overrides)
+    summary = Summary(robots=env.num_envs, seconds=args.seconds)
     play.run(env, policy, args, summary, {})
     return env, summary
 
 
 def test_shipped_policy_stands_up_and_walks_forward_at_1_mps():
     env, summary = play_shipped(8)
-    standing = (env.base_height.numpy() > deploy_mujoco.STAND_HEIGHT).mean()
+    standing = (env.base_height.numpy() > STAND_HEIGHT).mean()
     assert standing >= 0.75  # lying flat at t = 0, most robots up after 4 s
     assert summary.figures(skip_s=2.0)["vel"][0] > 0.5  # loose: the command is 1.0 m/s
 
 
 def test_shipped_turning_policy_stands_up_and_turns_in_place_at_1_radps():
     env, summary = play_shipped(8, task="go2_sata_turning", command="0,0,1.0")
-    assert (env.base_height.numpy() > deploy_mujoco.STAND_HEIGHT).mean() >= 0.75
+    assert (env.base_height.numpy() > STAND_HEIGHT).mean() >= 0.75
     assert summary.figures(skip_s=2.0)["vel"][2] > 0.5  # loose: the command is 1 rad/s
 
 
@@ -50,7 +53,7 @@ def test_pretrained_for_a_task_without_one_is_a_clear_error(capsys):
 
 
 def test_deploy_loop_agrees_with_play_on_the_nominal_robot():
-    _, played = play_shipped(1, play.NOMINAL)
+    _, played = play_shipped(1, policies.NOMINAL)
     deployed = deploy_mujoco.rollout(PRETRAINED_ROOT / "go2_sata", [1.0, 0.0, 0.0], played.seconds)
     a, b = played.figures(), deployed.figures()
     assert abs(a["vel"][0] - b["vel"][0]) <= 0.1 * abs(a["vel"][0])

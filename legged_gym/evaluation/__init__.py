@@ -1,0 +1,1 @@
+"""Evaluation: where policies come from, when robots fall, what a rollout reports."""
