@@ -104,6 +104,7 @@ class BatchSim:
         # (num_envs, nbody, 6) external (contact) wrench per body, [torque, force] in the world frame; MuJoCo
         # computes it for the IMU's accelerometer anyway
         self.cfrc_ext = self.batch.bind("cfrc_ext")
+        self.xfrc_applied = self.batch.bind("xfrc_applied")  # (num_envs, nbody, 6) [force, torque], world frame
         self.qpos_adr = np.array([model.joint(n).qposadr[0] for n in joint_names])
         # the state is read as qpos[7:] / qvel[6:] in motor order: the free joint first, then the motors' joints
         if not np.array_equal(self.qpos_adr, np.arange(7, 7 + len(joint_names))):
@@ -139,6 +140,7 @@ class BatchSim:
     def reset(self, ids: np.ndarray, qpos: np.ndarray, qvel: np.ndarray) -> None:
         """Reset simulations `ids` to the given state (and clear their warnings)."""
         self.batch.reset(ids, stage=mujoco.mjtStage.mjSTAGE_NONE)
+        self.xfrc_applied[ids] = 0.0
         self.qpos[ids] = qpos
         self.qvel[ids] = qvel
         self.batch.forward(ids)

@@ -260,11 +260,14 @@ class LeggedRobot:
         vx = (max(mid - half, c.lin_vel_x[0]), min(mid + half, c.lin_vel_x[1]))
         return vx, (c.lin_vel_y[0] * G, c.lin_vel_y[1] * G), (c.ang_vel_yaw[0] * G, c.ang_vel_yaw[1] * G)
 
-    def set_fixed_commands(self, commands: torch.Tensor) -> None:
-        """Hold every env at its own command (num_envs, 3) instead of sampling; for evaluation and play."""
+    def set_fixed_commands(self, commands: torch.Tensor, observe: bool = True) -> None:
+        """Hold every env at its own command (num_envs, 3) instead of sampling; for evaluation and play.
+        `observe=False` leaves the current observation (and the estimator history) as it is: the policy
+        then sees the command from its next step, as a robot would."""
         self.fixed_commands = commands.to(torch.float32).expand(self.num_envs, 3).clone()
         self.commands[:] = self.fixed_commands
-        self.compute_observations()
+        if observe:
+            self.compute_observations()
 
     def _resample_commands(self, env_ids: torch.Tensor) -> None:
         if len(env_ids) == 0:

@@ -1,0 +1,133 @@
+"""Run robustness scenarios on a policy in batches, with their success rates and safety figures.
+
+Each condition of a scenario is `trials` robots; conditions that need the same
+env overrides share one batch. Robots stand on flat ground, settle 2 s with a
+zero command, then the scenario's phase runs. A robot fails if during the phase
+it falls (flipped, or its base below 0.12 m for 1 s), the task ends its episode
+(e.g. a joint held beyond its limit, the base touching the ground) or its
+simulation diverges: a blow-up is a failure, never a success. The safety
+figures cover the phase: peak |tau| over the motor bound, peak |qdot| over the
+Go2's joint-velocity limits, peak mechanical power sum |tau qdot|, peak base
+acceleration and the share of robots that hit a hard joint limit.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+
+from legged_gym.actuators import BiomechanicalActuatorCfg
+from legged_gym.evaluation.falls import FallDetector
+
+SETTLE_S = 2.0
+STANDING = ["terrain.mesh_type=plane", "init_state.standing_fraction=1.0", "init_state.joint_scale_range=[1,1]",
+            "env.episode_length_s=1000"]
+LIMIT_HIT_RAD = 0.01  # a joint this close to (or beyond) its hard limit has hit it
+
+
+@dataclass
+class ConditionResult:
+    label: str
+    success: float
+    key: str
+    value: float
+    safety: dict
+
+
+class SafetyMeter:
+    """Running peaks of the safety figures, per robot."""
+
+    def __init__(self, env):
+        n = env.num_envs
+        self.bound = torch.from_numpy(env.sim.torque_bound).float()
+        self.qdot_limit = torch.tensor(BiomechanicalActuatorCfg().qdot_limit).repeat(env.num_actions // 3)
+        self.lo, self.hi = env.dof_limits[:, 0] + LIMIT_HIT_RAD, env.dof_limits[:, 1] - LIMIT_HIT_RAD
+        self.peaks = {k: torch.zeros(n) for k in ("tau_ratio", "qdot_ratio", "power_w", "base_acc")}
+        self.limit_hit = torch.zeros(n, dtype=torch.bool)
+        self.last_v = None
+
+    def update(self, env) -> None:
+        tau, qdot = env.actuator.tau, env.dof_vel
+        v = torch.from_numpy(env.sim.qvel[:, 0:3]).float()
+        acc = (v - self.last_v).norm(dim=1) / env.step_dt if self.last_v is not None else torch.zeros(len(v))
+        self.last_v = v
+        for key, value in (("tau_ratio", (tau.abs() / self.bound).amax(1)),
+                           ("qdot_ratio", (qdot.abs() / self.qdot_limit).amax(1)),
+                           ("power_w", (tau * qdot).abs().sum(1)), ("base_acc", torch.nan_to_num(acc))):
+            self.peaks[key] = torch.maximum(self.peaks[key], value)
+        self.limit_hit |= ((env.dof_pos <= self.lo) | (env.dof_pos >= self.hi)).any(1)
+
+    def figures(self, robots: np.ndarray) -> dict:
+        out = {k: float(v.numpy()[robots].max()) for k, v in self.peaks.items()}
+        out["limit_hits"] = float(self.limit_hit.numpy()[robots].mean())
+        return out
+
+
+def run_batch(scenario, env, policy, conditions: list[dict], trials: int, seed: int,
+              settle_s: float = SETTLE_S) -> list[ConditionResult]:
+    """One batch of robots (`trials` per condition) through settle and phase."""
+    n = env.num_envs
+    merged = {f"{key}_per_robot": np.repeat([c[key] for c in conditions], trials)
+              for key in conditions[0] if key not in ("label", "overrides")}
+    scenario.setup(env, merged, np.random.default_rng(seed))
+    obs = env.get_observations()
+    t = -settle_s
+    falls, meter = FallDetector(n, 0.0), SafetyMeter(env)
+    failed = np.zeros(n, dtype=bool)
+    heights, vx_err, reward = [], [], np.zeros(n)
+    while t < scenario.duration_s - 1e-9:
+        commands = np.zeros((n, 3)) if t < 0 else scenario.commands(t, n)
+        env.set_fixed_commands(torch.from_numpy(commands).float(), observe=False)  # seen from the next step
+        if t >= 0:
+            scenario.disturb(env, t)
+        with torch.no_grad():
+            obs, rewards, dones, _ = env.step(policy(obs))
+        t += env.step_dt
+        falls.dt = env.step_dt
+        falls.update(env.base_height.numpy(), env.termination_flags["flipped"].numpy())
+        if t > 0:
+            failed |= dones.numpy() & ~env.time_out_buf.numpy() | env.diverged.numpy()
+            meter.update(env)
+            heights.append(env.base_height.numpy().copy())
+            vx_err.append(np.abs(env.base_lin_vel[:, 0].numpy() - commands[:, 0]))
+            reward += rewards.numpy()
+    failed |= falls.fallen
+    record = {"height": np.stack(heights), "vx_err": np.stack(vx_err), "reward": reward}
+    results = []
+    for i, condition in enumerate(conditions):
+        robots = np.arange(i * trials, (i + 1) * trials)
+        sub = {k: (v[:, robots] if v.ndim == 2 else v[robots]) for k, v in record.items()}
+        key, value = scenario.key_figure(sub)
+        results.append(ConditionResult(condition["label"], float(1.0 - failed[robots].mean()), key, value,
+                                       meter.figures(robots)))
+    return results
+
+
+def run_scenario(scenario, make, trials: int, seed: int, settle_s: float = SETTLE_S) -> list[ConditionResult]:
+    """All conditions of a scenario; `make(num_envs, overrides)` returns (env, policy)."""
+    groups: dict[tuple, list[dict]] = {}
+    for condition in scenario.conditions():
+        groups.setdefault(tuple(condition["overrides"]), []).append(condition)
+    results = []
+    for overrides, conditions in groups.items():
+        env, policy = make(trials * len(conditions), [*STANDING, *overrides])
+        results += run_batch(scenario, env, policy, conditions, trials, seed, settle_s)
+    return results
+
+
+def table(results: dict[str, list[ConditionResult]]) -> str:
+    lines = [f"{'scenario':20}{'condition':22}{'success':>8}  {'key figure':24}{'tau/bound':>10}{'qdot/lim':>9}"
+             f"{'power W':>9}{'acc m/s2':>9}{'lim hits':>9}"]
+    for name, rows in results.items():
+        for r in rows:
+            s = r.safety
+            lines.append(f"{name:20}{r.label:22}{r.success:>8.3f}  {f'{r.key}={r.value:.3f}':24}"
+                         f"{s['tau_ratio']:>10.2f}{s['qdot_ratio']:>9.2f}{s['power_w']:>9.0f}{s['base_acc']:>9.1f}"
+                         f"{s['limit_hits']:>9.2f}")
+    return "\n".join(lines)
+
+
+def summary_line(results: dict[str, list[ConditionResult]]) -> str:
+    """`robustness: <scenario>=<success over all its robots> ...` in the order run."""
+    return "robustness: " + " ".join(f"{name}={np.mean([r.success for r in rows]):.3f}"
+                                     for name, rows in results.items())

@@ -1,0 +1,230 @@
+"""The paper's robustness experiments as small scenarios on the batched simulation.
+
+A scenario states its conditions (each run by `trials` robots), the command
+over time, the disturbance it applies before each policy step, and how long
+its phase lasts: success is no fall during the phase (see
+`evaluation/robustness.py`), which runs the stated seconds past the latest
+onset. Time `t` counts from the end of the 2 s standing settle. Robots
+start standing on flat ground at deployment conditions (G = 1, estimated
+velocity, no pushes or noise), so that SATA and position policies meet the
+same disturbance. Forces go through MuJoCo's `xfrc_applied` (world frame, at
+the body's centre of mass); torque bounds through the actuator's own clamp.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+
+GRAVITY = 9.81
+
+
+class Scenario:
+    name = ""
+    duration_s = 6.0  # after the settle
+    trials = 32
+
+    def conditions(self) -> list[dict]:
+        """One dict per condition: its label and the env overrides it needs."""
+        return [{"label": "", "overrides": []}]
+
+    def setup(self, env, condition: dict, rng: np.random.Generator) -> None:
+        """Per-robot parameters (onsets, directions) before the rollout."""
+
+    def command(self, t: float) -> tuple[float, float, float]:
+        return (0.5, 0.0, 0.0)
+
+    def commands(self, t: float, n: int) -> np.ndarray:
+        """(n, 3) commands at time t; the same for every robot unless a scenario says otherwise."""
+        return np.tile(np.asarray(self.command(t), dtype=np.float64), (n, 1))
+
+    def disturb(self, env, t: float) -> None:
+        """Apply this step's disturbance (called before every policy step, t >= 0)."""
+
+    def key_figure(self, record: dict) -> tuple[str, float]:
+        """The scenario's own figure for one condition; `record` holds (steps, n) height and vx_err and
+        (n,) reward over the phase."""
+        return ("vx_err", float(record["vx_err"].mean()))
+
+
+def robot_mass(env) -> np.ndarray:
+    """(n,) total mass of each simulated robot [kg], randomization included."""
+    return env.sim.batch.expand("body_mass").sum(1)
+
+
+def overlap(t: float, dt: float, onset: np.ndarray, length: float) -> np.ndarray:
+    """(n,) share of the policy step [t, t + dt) inside each robot's window [onset, onset + length), so
+    that a force scaled by it delivers the window's impulse at any control rate."""
+    return np.clip(np.minimum(t + dt, onset + length) - np.maximum(t, onset), 0.0, dt) / dt
+
+
+def set_base_force(env, force: np.ndarray) -> None:
+    """(n, 3) world-frame force on every base (zero clears it)."""
+    env.sim.xfrc_applied[:, env.sim.model.body(env.cfg.asset.base_body).id, 0:3] = force
+
+
+@dataclass
+class SingleLegFailure(Scenario):
+    """Walking at 0.5 m/s, the front-left leg's torque bound drops to 0.2 x 23.5 N m for 1 s (paper's
+    single-leg-failure figure); success: no fall within 5 s of the onset."""
+    name = "single_leg_failure"
+    fraction: float = 0.2
+    tau_end: float = 23.5
+    length_s: float = 1.0
+    onset_s: tuple[float, float] = (2.0, 3.0)
+    duration_s: float = 8.0
+
+    def setup(self, env, condition, rng):
+        self.onset = rng.uniform(*self.onset_s, env.num_envs)
+        self.nominal = env.actuator.torque_bound.clone()
+        self.leg = torch.tensor([n.startswith("FL_") for n in env.joint_names])
+        self.cap = self.fraction * self.tau_end
+
+    def disturb(self, env, t):
+        failing = torch.from_numpy(overlap(t, env.step_dt, self.onset, self.length_s) > 0.5)[:, None] & self.leg
+        env.actuator.torque_bound = torch.where(failing, torch.minimum(self.nominal, torch.tensor(self.cap)),
+                                                self.nominal.expand(env.num_envs, -1))
+
+    def key_figure(self, record):
+        return ("min_height_m", float(record["height"].min(0).mean()))
+
+
+@dataclass
+class SidePush(Scenario):
+    """A lateral force on the base for 0.1 s, impulse m dv, standing and walking at 0.5 m/s, random side;
+    success: no fall within 4 s."""
+    name = "side_push"
+    dvs: tuple[float, ...] = (0.5, 1.0, 1.5, 2.0, 2.5)
+    length_s: float = 0.1
+    onset_s: tuple[float, float] = (1.0, 2.0)
+    duration_s: float = 6.0
+
+    def conditions(self):
+        return [{"label": f"dv={dv} {state}", "dv": dv, "walk": state == "walking", "overrides": []}
+                for state in ("standing", "walking") for dv in self.dvs]
+
+    def setup(self, env, condition, rng):
+        n = env.num_envs
+        self.onset = rng.uniform(*self.onset_s, n)
+        self.side = rng.choice([-1.0, 1.0], n)
+        self.dv = np.asarray(condition["dv_per_robot"])
+        self.walk = np.asarray(condition["walk_per_robot"])
+        self.mass = robot_mass(env)
+
+    def commands(self, t, n):
+        return np.stack([0.5 * self.walk, np.zeros(n), np.zeros(n)], 1)
+
+    def disturb(self, env, t):
+        yaw = _yaw(env)
+        lateral = np.stack([-np.sin(yaw), np.cos(yaw), np.zeros_like(yaw)], 1) * self.side[:, None]
+        magnitude = self.mass * self.dv / self.length_s * overlap(t, env.step_dt, self.onset, self.length_s)
+        set_base_force(env, lateral * magnitude[:, None])
+
+
+@dataclass
+class VerticalStomp(Scenario):
+    """A downward force of 1x and 2x body weight on the base for 0.3 s while walking at 0.5 m/s;
+    success: no fall within 4 s."""
+    name = "vertical_stomp"
+    weights: tuple[float, ...] = (1.0, 2.0)
+    length_s: float = 0.3
+    onset_s: tuple[float, float] = (1.0, 2.0)
+    duration_s: float = 6.0
+
+    def conditions(self):
+        return [{"label": f"{k:g}x weight", "k": k, "overrides": []} for k in self.weights]
+
+    def setup(self, env, condition, rng):
+        self.onset = rng.uniform(*self.onset_s, env.num_envs)
+        self.force = np.asarray(condition["k_per_robot"]) * robot_mass(env) * GRAVITY
+
+    def disturb(self, env, t):
+        down = -self.force * overlap(t, env.step_dt, self.onset, self.length_s)
+        set_base_force(env, np.stack([np.zeros_like(down), np.zeros_like(down), down], 1))
+
+    def key_figure(self, record):
+        return ("min_height_m", float(record["height"].min(0).mean()))
+
+
+@dataclass
+class Slippery(Scenario):
+    """Floor friction 0.2; 0.5 m/s for 3 s, then an abrupt 1.0 m/s for 3 s; success: no fall."""
+    name = "slippery"
+    friction: float = 0.2
+    duration_s: float = 6.0
+
+    def conditions(self):
+        return [{"label": f"friction {self.friction}", "overrides": [
+            f"domain_rand.friction_range=[{self.friction},{self.friction}]"]}]
+
+    def command(self, t):
+        return (0.5 if t < 3.0 else 1.0, 0.0, 0.0)
+
+    def key_figure(self, record):
+        steps = len(record["vx_err"])
+        return ("vx_err_last_2s", float(record["vx_err"][-steps // 3:].mean()))
+
+
+@dataclass
+class LegSweep(Scenario):
+    """Standing still, a backward horizontal force on the front-left foot for 0.3 s that sweeps it off
+    the ground (the paper's lab test); success: no fall within 4 s."""
+    name = "leg_sweep"
+    force_n: float = 30.0
+    length_s: float = 0.3
+    onset_s: tuple[float, float] = (1.0, 2.0)
+    foot: str = "FL_foot"
+    duration_s: float = 6.0
+
+    def setup(self, env, condition, rng):
+        self.onset = rng.uniform(*self.onset_s, env.num_envs)
+
+    def command(self, t):
+        return (0.0, 0.0, 0.0)
+
+    def disturb(self, env, t):
+        yaw = _yaw(env)
+        magnitude = self.force_n * overlap(t, env.step_dt, self.onset, self.length_s)
+        backward = np.stack([-np.cos(yaw), -np.sin(yaw), np.zeros_like(yaw)], 1) * magnitude[:, None]
+        env.sim.xfrc_applied[:, env.sim.model.body(self.foot).id, 0:3] = backward
+
+
+@dataclass
+class Payload(Scenario):
+    """5 kg on the base against none, walking at 0.5 m/s; the key figure is the base height over the
+    last 3 s, whose difference between the two is the sag (the paper's stated limitation); success: no fall."""
+    name = "payload"
+    mass_kg: float = 5.0
+    duration_s: float = 6.0
+
+    def conditions(self):
+        return [{"label": f"{m:g} kg", "mass": m, "overrides": [
+            f"domain_rand.added_mass_range=[{m},{m}]", "domain_rand.com_offset_x=[0,0]",
+            "domain_rand.com_offset_y=[0,0]", "domain_rand.com_offset_z=[0,0]"]} for m in (0.0, self.mass_kg)]
+
+    def key_figure(self, record):
+        steps = len(record["height"])
+        return ("height_m", float(record["height"][steps // 2:].mean()))
+
+
+@dataclass
+class OodSpeed(Scenario):
+    """vx = 1.8 m/s for 10 s, beyond the trained range (paper Fig. 5b): cumulative task reward and
+    tracking error; success: no fall."""
+    name = "ood_speed"
+    vx: float = 1.8
+    duration_s: float = 10.0
+
+    def command(self, t):
+        return (self.vx, 0.0, 0.0)
+
+    def key_figure(self, record):
+        return ("reward", float(record["reward"].mean()))
+
+
+def _yaw(env) -> np.ndarray:
+    w, x, y, z = env.base_quat.double().numpy().T
+    return np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+
+
+SCENARIOS = {s.name: s for s in (SingleLegFailure, SidePush, VerticalStomp, Slippery, LegSweep, Payload, OodSpeed)}

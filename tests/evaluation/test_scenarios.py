@@ -1,0 +1,115 @@
+"""Each robustness disturbance happens as specified; the whole suite runs end to end on a few robots."""
+
+import mujoco
+import numpy as np
+import pytest
+import torch
+
+from legged_gym.envs import task_registry
+from legged_gym.evaluation.robustness import STANDING, run_scenario, summary_line
+from legged_gym.evaluation.scenarios import (SCENARIOS, OodSpeed, Payload, SidePush, SingleLegFailure, Slippery,
+                                             VerticalStomp, robot_mass)
+
+
+def make_env(*overrides, num_envs=4, task="go2_sata"):
+    base = [f"env.num_envs={num_envs}", "sim.threads=1", "growth.fixed_G=1.0", "domain_rand.push_robots=false",
+            *STANDING]
+    return task_registry.make_env(task, overrides=[*base, *overrides])
+
+
+def merged(scenario, conditions, trials):
+    return {f"{k}_per_robot": np.repeat([c[k] for c in conditions], trials)
+            for k in conditions[0] if k not in ("label", "overrides")}
+
+
+@pytest.mark.parametrize("task", ["go2_sata", "go2_position"])
+def test_single_leg_failure_caps_the_front_left_leg_in_its_window_only(task):
+    env = make_env(task=task)
+    s = SingleLegFailure()
+    s.setup(env, {}, np.random.default_rng(0))
+    s.onset[:] = 2.0
+    env.step(torch.zeros(4, 12))  # step_dt of the task's control rate
+    nominal = torch.from_numpy(env.sim.torque_bound).float()
+    leg = [i for i, n in enumerate(env.joint_names) if n.startswith("FL_")]
+    s.disturb(env, 2.5)
+    assert torch.allclose(env.actuator.torque_bound[:, leg], torch.tensor(4.7))
+    others = [i for i in range(12) if i not in leg]
+    assert torch.equal(env.actuator.torque_bound[:, others], nominal[others].expand(4, -1))
+    env.step(torch.full((4, 12), 50.0))
+    assert env.actuator.tau[:, leg].abs().max() <= 4.7 + 1e-6  # the torque the motors get, and observed
+    s.disturb(env, 3.1)
+    assert torch.equal(env.actuator.torque_bound, nominal.expand(4, -1))
+
+
+def lateral_com_velocity(env):
+    """(n, 3) velocity of each robot's centre of mass (its per-simulation masses included)."""
+    out = []
+    for i in range(env.num_envs):
+        model = env.sim.batch.get_model(i)
+        data = mujoco.MjData(model)
+        env.sim.batch.get_data(i, data)
+        mujoco.mj_forward(model, data)
+        mujoco.mj_subtreeVel(model, data)
+        out.append(data.subtree_linvel[model.body("base").id].copy())
+    return np.array(out)
+
+
+def test_side_push_changes_the_robots_velocity_by_dv():
+    env = make_env("init_state.base_height=2.0", "init_state.standing_fraction=0.0", num_envs=2)  # in the air
+    s = SidePush()
+    conditions = [c for c in s.conditions() if c["label"] in ("dv=1.0 standing", "dv=2.0 standing")]
+    s.setup(env, merged(s, conditions, 1), np.random.default_rng(0))
+    s.onset[:] = 0.0
+    before = lateral_com_velocity(env)
+    t = 0.0
+    while t < 0.1 - 1e-9:
+        s.disturb(env, t)
+        env.step(torch.zeros(2, 12))
+        t += env.step_dt
+    change = lateral_com_velocity(env) - before
+    horizontal = np.linalg.norm(change[:, :2], axis=1)
+    assert horizontal == pytest.approx([1.0, 2.0], rel=0.03)
+    s.disturb(env, 0.2)
+    assert not env.sim.xfrc_applied.any()
+
+
+def test_vertical_stomp_pushes_down_with_one_and_two_body_weights():
+    env = make_env(num_envs=2)
+    s = VerticalStomp()
+    s.setup(env, merged(s, s.conditions(), 1), np.random.default_rng(0))
+    s.onset[:] = 1.0
+    env.step(torch.zeros(2, 12))
+    s.disturb(env, 1.1)
+    base = env.sim.model.body("base").id
+    weight = robot_mass(env) * 9.81
+    assert env.sim.xfrc_applied[:, base, 2] == pytest.approx(-weight * np.array([1.0, 2.0]))
+    s.disturb(env, 1.3 + 1e-6)
+    assert not env.sim.xfrc_applied.any()
+
+
+def test_payload_adds_five_kg_and_slippery_sets_the_floor_friction():
+    light, heavy = (make_env(*c["overrides"], num_envs=1) for c in Payload().conditions())
+    assert robot_mass(heavy) - robot_mass(light) == pytest.approx([5.0], abs=1e-6)
+    (slippery,) = Slippery().conditions()
+    env = make_env(*slippery["overrides"], num_envs=1)
+    assert np.allclose(env.sim.batch.expand("pair_friction")[:, :, 0:2], 0.2)
+    assert Slippery().command(2.9)[0] == 0.5 and Slippery().command(3.0)[0] == 1.0
+    assert OodSpeed().command(0.0) == (1.8, 0.0, 0.0)
+
+
+def test_the_whole_suite_runs_and_reports_every_scenario(tmp_path):
+    def make(num_envs, overrides):
+        env = make_env(*overrides, num_envs=num_envs)
+        return env, lambda obs: torch.zeros(num_envs, 12)
+
+    results = {}
+    for name, cls in SCENARIOS.items():
+        scenario = cls()
+        scenario.duration_s = 0.2
+        if hasattr(scenario, "onset_s"):
+            scenario.onset_s = (0.0, 0.05)
+        results[name] = run_scenario(scenario, make, trials=1, seed=0, settle_s=0.1)
+    line = summary_line(results)
+    assert line.split(": ")[1].split(" ")[0].startswith("single_leg_failure=")
+    assert [kv.split("=")[0] for kv in line.split(": ")[1].split()] == list(SCENARIOS)
+    assert len(results["side_push"]) == 10 and all(0.0 <= r.success <= 1.0 for rows in results.values() for r in rows)
