@@ -14,6 +14,7 @@ instead of its estimate: a diagnosis of actor against estimator, not the protoco
 """
 
 import sys
+import time
 
 import numpy as np
 import torch
@@ -100,9 +101,12 @@ def main(argv=None) -> int:
     try:
         resolve_pretrained(args)
         results = {}
-        for name, terrain in (("flat", "plane"), ("rough", "heightfield")):
+        for i, (name, terrain) in enumerate((("flat", "plane"), ("rough", "heightfield")), 1):
+            start = time.perf_counter()
             env, policy = make(args, terrain)
             results[name] = rollout(env, policy, args.robots, args.seconds)
+            print(f"[{i}/2] {name}: {env.num_envs} robots x {args.seconds:g} s in {time.perf_counter() - start:.0f} s",
+                  flush=True)
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
