@@ -2,10 +2,11 @@
 
 Each condition of a scenario is `trials` robots; conditions that need the same
 env overrides share one batch. Robots stand on flat ground, settle 2 s with a
-zero command, then the scenario's phase runs. A robot fails if during the phase
-it falls (flipped, or its base below 0.12 m for 1 s), the task ends its episode
-(e.g. a joint held beyond its limit, the base touching the ground) or its
-simulation diverges: a blow-up is a failure, never a success. The safety
+zero command, then the scenario's phase runs. A robot fails, unless its
+scenario says otherwise, if it falls (flipped, or its base below 0.12 m for
+1 s), the task ends its episode (e.g. a joint held beyond its limit, the base
+touching the ground) or its simulation diverges: a blow-up is a failure, never
+a success. The safety
 figures cover the phase: peak |tau| over the motor bound, peak |qdot| over the
 Go2's joint-velocity limits, peak mechanical power sum |tau qdot|, peak base
 acceleration and the share of robots that hit a hard joint limit.
@@ -73,8 +74,8 @@ def run_batch(scenario, env, policy, conditions: list[dict], trials: int, seed: 
     obs = env.get_observations()
     t = -settle_s
     falls, meter = FallDetector(n, 0.0), SafetyMeter(env)
-    failed = np.zeros(n, dtype=bool)
-    heights, vx_err, reward = [], [], np.zeros(n)
+    ended = np.zeros(n, dtype=bool)
+    heights, vx_err, xs, reward = [], [], [], np.zeros(n)
     while t < scenario.duration_s - 1e-9:
         commands = np.zeros((n, 3)) if t < 0 else scenario.commands(t, n)
         env.set_fixed_commands(torch.from_numpy(commands).float(), observe=False)  # seen from the next step
@@ -86,19 +87,22 @@ def run_batch(scenario, env, policy, conditions: list[dict], trials: int, seed: 
         falls.dt = env.step_dt
         falls.update(env.base_height.numpy(), env.termination_flags["flipped"].numpy())
         if t > 0:
-            failed |= dones.numpy() & ~env.time_out_buf.numpy() | env.diverged.numpy()
+            ended |= dones.numpy() & ~env.time_out_buf.numpy() | env.diverged.numpy()
             meter.update(env)
+            scenario.measure(env, t)
             heights.append(env.base_height.numpy().copy())
+            xs.append(env.base_pos[:, 0].numpy().copy())
             vx_err.append(np.abs(env.base_lin_vel[:, 0].numpy() - commands[:, 0]))
             reward += rewards.numpy()
-    failed |= falls.fallen
-    record = {"height": np.stack(heights), "vx_err": np.stack(vx_err), "reward": reward}
+    record = {"height": np.stack(heights), "x": np.stack(xs), "vx_err": np.stack(vx_err), "reward": reward,
+              "fallen": falls.fallen, "ended": ended}
+    succeeded = scenario.success(record)
     results = []
     for i, condition in enumerate(conditions):
         robots = np.arange(i * trials, (i + 1) * trials)
         sub = {k: (v[:, robots] if v.ndim == 2 else v[robots]) for k, v in record.items()}
         key, value = scenario.key_figure(sub)
-        results.append(ConditionResult(condition["label"], float(1.0 - failed[robots].mean()), key, value,
+        results.append(ConditionResult(condition["label"], float(succeeded[robots].mean()), key, value,
                                        meter.figures(robots)))
     return results
 

@@ -41,6 +41,13 @@ class Scenario:
     def disturb(self, env, t: float) -> None:
         """Apply this step's disturbance (called before every policy step, t >= 0)."""
 
+    def measure(self, env, t: float) -> None:
+        """Keep a scenario's own figures (called after every policy step of the phase)."""
+
+    def success(self, record: dict) -> np.ndarray:
+        """(n,) per robot: no fall, no ended episode, no divergence in the phase."""
+        return ~(record["fallen"] | record["ended"])
+
     def key_figure(self, record: dict) -> tuple[str, float]:
         """The scenario's own figure for one condition; `record` holds (steps, n) height and vx_err and
         (n,) reward over the phase."""
@@ -222,9 +229,70 @@ class OodSpeed(Scenario):
         return ("reward", float(record["reward"].mean()))
 
 
+@dataclass
+class SoftTerrain(Scenario):
+    """A compliant floor: the contacts' time constant raised so that a standing robot sinks about 4 cm
+    (calibration in docs/robustness.md); 0.8 m/s for 3 m. Key figure: the feet's mean sink while in
+    contact; success: no fall and 3 m covered."""
+    name = "soft_terrain"
+    solref: tuple[float, float] = (0.1, 1.0)
+    distance_m: float = 3.0
+    duration_s: float = 6.0
+    feet: tuple[str, ...] = ("FL_foot", "FR_foot", "RL_foot", "RR_foot")
+    foot_radius: float = 0.022
+
+    def conditions(self):
+        tc, ratio = self.solref
+        return [{"label": f"solref ({tc:g}, {ratio:g})", "overrides": [f"terrain.contact_solref=[{tc},{ratio}]"]}]
+
+    def setup(self, env, condition, rng):
+        self.ids = [env.sim.model.body(f).id for f in self.feet]
+        self.start = env.base_pos[:, 0].numpy().copy()
+        self.sinks = []
+
+    def command(self, t):
+        return (0.8, 0.0, 0.0)
+
+    def measure(self, env, t):
+        depth = self.foot_radius - env.sim.xpos[:, self.ids, 2]  # ground at z = 0 (the plane)
+        self.sinks.append(np.where(depth > 0, depth, np.nan))
+
+    def success(self, record):
+        return super().success(record) & (record["x"].max(0) - self.start >= self.distance_m)
+
+    def key_figure(self, record):
+        return ("sink_m", float(np.nanmean(np.stack(self.sinks))))
+
+
+@dataclass
+class Tunnel(Scenario):
+    """A ceiling at 0.30 m over 2 m of floor (low friction in place of the paper's passive wheels),
+    0.5 m/s; success: out the far end within 15 s (crawling low is allowed: the fall rule does not
+    apply, an ended episode or a diverged simulation still fails). Key figure: the lowest base height
+    inside."""
+    name = "tunnel"
+    height_m: float = 0.30
+    x_range: tuple[float, float] = (1.0, 3.0)
+    duration_s: float = 15.0
+    body_half_length: float = 0.35  # [m] base centre past the exit by this much: the whole robot is out
+
+    def conditions(self):
+        x0, x1 = self.x_range
+        return [{"label": f"ceiling {self.height_m} m", "overrides": [
+            f"terrain.ceiling_height={self.height_m}", f"terrain.ceiling_x=[{x0},{x1}]"]}]
+
+    def success(self, record):
+        return ~record["ended"] & (record["x"].max(0) >= self.x_range[1] + self.body_half_length)
+
+    def key_figure(self, record):
+        inside = (record["x"] >= self.x_range[0]) & (record["x"] <= self.x_range[1])
+        return ("lowest_inside_m", float(record["height"][inside].min()) if inside.any() else float("nan"))
+
+
 def _yaw(env) -> np.ndarray:
     w, x, y, z = env.base_quat.double().numpy().T
     return np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
 
 
-SCENARIOS = {s.name: s for s in (SingleLegFailure, SidePush, VerticalStomp, Slippery, LegSweep, Payload, OodSpeed)}
+SCENARIOS = {s.name: s for s in (SingleLegFailure, SidePush, VerticalStomp, SoftTerrain, Tunnel, Slippery, LegSweep,
+                                  Payload, OodSpeed)}

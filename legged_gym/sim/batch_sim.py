@@ -10,7 +10,7 @@ import mujoco
 import numpy as np
 from mujoco import batch as mj_batch
 
-from legged_gym.sim.terrain import Terrain
+from legged_gym.sim.terrain import FLOOR, Terrain
 from legged_gym.utils.config import ConfigError
 
 
@@ -21,12 +21,29 @@ def build_spec(asset_file: str, terrain: Terrain, dt: float) -> mujoco.MjSpec:
     except Exception as err:  # mujoco raises bare ValueError/Exception on parse errors
         raise ConfigError(f"Cannot load robot MJCF '{asset_file}': {err}. Fix the file or set asset.file.") from None
     spec.option.timestep = dt
+    cfg = terrain.cfg
+    robot = [geom.name for geom in spec.geoms if geom.name.endswith("_collision")]
     floor = terrain.add_to_spec(spec)
-    for geom in spec.geoms:
-        if geom.name.endswith("_collision"):
-            spec.add_pair(geomname1=floor, geomname2=geom.name, condim=3,
-                          friction=[terrain.cfg.friction, terrain.cfg.friction, 0.005, 1e-4, 1e-4])
+    obstacles = [(floor, cfg.friction)]
+    if cfg.ceiling_height is not None:
+        obstacles.append((add_ceiling(spec, cfg.ceiling_height, cfg.ceiling_x), cfg.ceiling_friction))
+    for obstacle, mu in obstacles:
+        for name in robot:
+            spec.add_pair(geomname1=obstacle, geomname2=name, condim=3, friction=[mu, mu, 0.005, 1e-4, 1e-4],
+                          solref=list(cfg.contact_solref))
     return spec
+
+
+def add_ceiling(spec: mujoco.MjSpec, height: float, x_range: tuple[float, float]) -> str:
+    """A 5 cm slab whose underside is `height` above the ground over `x_range`, 2 m wide; its name."""
+    (x0, x1), name = x_range, CEILING
+    spec.worldbody.add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_BOX, size=[(x1 - x0) / 2, 1.0, 0.025],
+                            pos=[(x0 + x1) / 2, 0.0, height + 0.025], contype=0, conaffinity=0,
+                            rgba=[0.8, 0.5, 0.3, 0.5])
+    return name
+
+
+CEILING = "ceiling"
 
 
 def motor_joints(spec: mujoco.MjSpec) -> list[str]:
@@ -104,6 +121,7 @@ class BatchSim:
         # (num_envs, nbody, 6) external (contact) wrench per body, [torque, force] in the world frame; MuJoCo
         # computes it for the IMU's accelerometer anyway
         self.cfrc_ext = self.batch.bind("cfrc_ext")
+        self.xpos = self.batch.bind("xpos")  # (num_envs, nbody, 3) body frames' positions, world
         self.xfrc_applied = self.batch.bind("xfrc_applied")  # (num_envs, nbody, 6) [force, torque], world frame
         self.qpos_adr = np.array([model.joint(n).qposadr[0] for n in joint_names])
         # the state is read as qpos[7:] / qvel[6:] in motor order: the free joint first, then the motors' joints
@@ -134,7 +152,8 @@ class BatchSim:
         mass[:, links] = m.body_mass[links] * scale
         inertia[:, links] = m.body_inertia[links] * scale[:, :, None]
         pair_friction = self.batch.expand("pair_friction")
-        pair_friction[:, :, 0:2] = friction[:, None, None]
+        ground = m.pair_geom1 == m.geom(FLOOR).id  # a ceiling keeps its own friction
+        pair_friction[:, ground, 0:2] = friction[:, None, None]
         self.batch.set_const()
 
     def reset(self, ids: np.ndarray, qpos: np.ndarray, qvel: np.ndarray) -> None:

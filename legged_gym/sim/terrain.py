@@ -10,12 +10,16 @@ samples MuJoCo collides with.
 """
 
 from dataclasses import dataclass
+from typing import Optional
 
 import mujoco
 import numpy as np
 import torch
 
 from legged_gym.utils.config import ConfigError
+
+
+FLOOR = "floor"  # the ground geom's name
 
 
 @dataclass
@@ -33,6 +37,14 @@ class TerrainCfg:
     smooth_slope_fraction: float = 0.2  # release: 20% smooth, 80% rough slopes
     spawn_spread: float = 0.8  # [m] spawn offset from a tile centre, each axis
     friction: float = 1.0  # nominal; randomization overrides it per simulation
+    # MuJoCo's solref of the robot-ground contacts (time constant [s], damping ratio); MuJoCo's default.
+    # A larger time constant is a softer floor (the soft-terrain scenario)
+    contact_solref: tuple[float, float] = (0.02, 1.0)
+    # a flat ceiling this high over x in ceiling_x (the tunnel scenario; robots on the plane share the
+    # origin); None: open sky. Its contacts use ceiling_friction, low in place of the paper's wheels
+    ceiling_height: Optional[float] = None  # [m]
+    ceiling_x: tuple[float, float] = (1.0, 3.0)  # [m]
+    ceiling_friction: float = 0.1
 
 
 def bilinear(grid: torch.Tensor, x: torch.Tensor, y: torch.Tensor, spacing: float) -> torch.Tensor:
@@ -94,7 +106,7 @@ class Terrain:
 
     def add_to_spec(self, spec: mujoco.MjSpec) -> str:
         """Add the ground geom to a model spec; returns its name."""
-        name = "floor"
+        name = FLOOR
         spec.worldbody.add_light(name="sun", type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL, pos=[0, 0, 5], dir=[0.3, 0.3, -1],
                                  diffuse=[0.8, 0.8, 0.8], castshadow=False)
         spec.visual.headlight.ambient = [0.4, 0.4, 0.4]

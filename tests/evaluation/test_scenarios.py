@@ -1,5 +1,7 @@
 """Each robustness disturbance happens as specified; the whole suite runs end to end on a few robots."""
 
+import argparse
+
 import mujoco
 import numpy as np
 import pytest
@@ -7,8 +9,10 @@ import torch
 
 from legged_gym.envs import task_registry
 from legged_gym.evaluation.robustness import STANDING, run_scenario, summary_line
+from legged_gym.evaluation.policies import load_exported
 from legged_gym.evaluation.scenarios import (SCENARIOS, OodSpeed, Payload, SidePush, SingleLegFailure, Slippery,
-                                             VerticalStomp, robot_mass)
+                                             SoftTerrain, Tunnel, VerticalStomp, robot_mass)
+from legged_gym.utils.runs import pretrained_policy_dir
 
 
 def make_env(*overrides, num_envs=4, task="go2_sata"):
@@ -113,3 +117,36 @@ def test_the_whole_suite_runs_and_reports_every_scenario(tmp_path):
     assert line.split(": ")[1].split(" ")[0].startswith("single_leg_failure=")
     assert [kv.split("=")[0] for kv in line.split(": ")[1].split()] == list(SCENARIOS)
     assert len(results["side_push"]) == 10 and all(0.0 <= r.success <= 1.0 for rows in results.values() for r in rows)
+
+
+def test_the_soft_floor_sinks_a_standing_robot_4_cm():
+    (condition,) = SoftTerrain().conditions()
+    args = argparse.Namespace(task="go2_sata", policy=str(pretrained_policy_dir("go2_sata")), num_envs=4, seed=1,
+                              sim_threads=1, experiment_name=None, run_name=None, set=[], load_run=None,
+                              checkpoint=-1, rl_device="cpu")
+    env, policy = load_exported(args, [*STANDING, *condition["overrides"]])
+    scenario = SoftTerrain()
+    scenario.setup(env, {}, np.random.default_rng(0))
+    env.set_fixed_commands(torch.zeros(3))
+    obs = env.get_observations()
+    for i in range(300):  # 1.5 s standing at 200 Hz
+        with torch.no_grad():
+            obs, *_ = env.step(policy(obs))
+        if i >= 100:
+            scenario.measure(env, 0.0)
+    sink = scenario.key_figure({})[1]
+    assert 0.03 <= sink <= 0.05
+
+
+def test_the_tunnel_ceiling_is_0_30_m_above_the_floor_and_keeps_its_low_friction():
+    (condition,) = Tunnel().conditions()
+    env = make_env(*condition["overrides"], "domain_rand.friction_range=[0.9,0.9]", num_envs=2)
+    m = env.sim.model
+    ceiling = m.geom("ceiling").id
+    assert m.geom_pos[ceiling, 2] - m.geom_size[ceiling, 2] == pytest.approx(0.30)
+    x0, x1 = m.geom_pos[ceiling, 0] - m.geom_size[ceiling, 0], m.geom_pos[ceiling, 0] + m.geom_size[ceiling, 0]
+    assert (x0, x1) == pytest.approx((1.0, 3.0))
+    pairs = m.pair_geom1 == ceiling
+    assert pairs.sum() == sum(m.geom(i).name.endswith("_collision") for i in range(m.ngeom))
+    friction = env.sim.batch.expand("pair_friction")
+    assert np.allclose(friction[:, pairs, 0], 0.1) and np.allclose(friction[:, ~pairs, 0], 0.9)
