@@ -14,6 +14,7 @@ acceleration and the share of robots that hit a hard joint limit.
 
 from dataclasses import dataclass
 
+import mujoco
 import numpy as np
 import torch
 
@@ -117,6 +118,12 @@ def run_scenario(scenario, make, trials: int, seed: int, settle_s: float = SETTL
         env, policy = make(trials * len(conditions), [*STANDING, *overrides])
         results += run_batch(scenario, env, policy, conditions, trials, seed, settle_s)
     return results
+
+
+def solver_settings(env) -> str:
+    o = env.sim.model.opt
+    return (f"solver: {mujoco.mjtSolver(o.solver).name.removeprefix('mjSOL_')} iterations={o.iterations} ls_iterations={o.ls_iterations} "
+            f"tolerance={o.tolerance:g} timestep={o.timestep:g} s")
 
 
 def table(results: dict[str, list[ConditionResult]]) -> str:

@@ -6,6 +6,8 @@ robot's collision geoms (names ending in `_collision`) touch only the ground,
 through explicit contact pairs, so no broadphase runs.
 """
 
+from typing import Optional
+
 import mujoco
 import numpy as np
 from mujoco import batch as mj_batch
@@ -14,13 +16,18 @@ from legged_gym.sim.terrain import FLOOR, Terrain
 from legged_gym.utils.config import ConfigError
 
 
-def build_spec(asset_file: str, terrain: Terrain, dt: float) -> mujoco.MjSpec:
-    """The robot MJCF with the ground and a contact pair per collision geom."""
+def build_spec(asset_file: str, terrain: Terrain, dt: float, solver_iterations: Optional[int] = None,
+               ls_iterations: Optional[int] = None) -> mujoco.MjSpec:
+    """The robot MJCF with the ground (and a ceiling) and a contact pair per collision geom."""
     try:
         spec = mujoco.MjSpec.from_file(str(asset_file))
     except Exception as err:  # mujoco raises bare ValueError/Exception on parse errors
         raise ConfigError(f"Cannot load robot MJCF '{asset_file}': {err}. Fix the file or set asset.file.") from None
     spec.option.timestep = dt
+    if solver_iterations is not None:
+        spec.option.iterations = solver_iterations
+    if ls_iterations is not None:
+        spec.option.ls_iterations = ls_iterations
     cfg = terrain.cfg
     robot = [geom.name for geom in spec.geoms if geom.name.endswith("_collision")]
     floor = terrain.add_to_spec(spec)

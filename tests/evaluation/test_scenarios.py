@@ -150,3 +150,14 @@ def test_the_tunnel_ceiling_is_0_30_m_above_the_floor_and_keeps_its_low_friction
     assert pairs.sum() == sum(m.geom(i).name.endswith("_collision") for i in range(m.ngeom))
     friction = env.sim.batch.expand("pair_friction")
     assert np.allclose(friction[:, pairs, 0], 0.1) and np.allclose(friction[:, ~pairs, 0], 0.9)
+
+
+def test_robustness_cli_runs_a_scenario_on_the_shipped_policy_and_names_its_solver(capsys):
+    from legged_gym.scripts import robustness
+    argv = ["--task", "go2_sata", "--pretrained", "--scenarios", "leg_sweep", "--trials", "1", "--sim_threads", "1",
+            "--set", "sim.solver_iterations=6"]
+    assert robustness.main(argv) == 0
+    out = capsys.readouterr().out.strip().splitlines()
+    assert out[-1].startswith("robustness: leg_sweep=")
+    assert any(line.startswith("solver: NEWTON iterations=6 ls_iterations=8") for line in out)
+    assert robustness.main(["--scenarios", "nope"]) == 2

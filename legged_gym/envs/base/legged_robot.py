@@ -52,7 +52,7 @@ class LeggedRobot:
         self.rng = np.random.default_rng(cfg.env.seed)
         self.gen = torch.Generator().manual_seed(cfg.env.seed)
         self.terrain = Terrain(cfg.terrain, self.rng)
-        spec = build_spec(cfg.asset.file, self.terrain, cfg.sim.dt)
+        spec = build_spec(cfg.asset.file, self.terrain, cfg.sim.dt, cfg.sim.solver_iterations, cfg.sim.ls_iterations)
         self.joint_names = motor_joints(spec)
         model = compile_spec(spec, self._joint_ranges(self.joint_names))
         self.sim = BatchSim(model, self.num_envs, cfg.sim.threads, self.joint_names)

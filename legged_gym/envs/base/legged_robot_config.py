@@ -27,6 +27,10 @@ class EnvCfg:
 class SimCfg:
     dt: float = 0.005  # [s] physics step (200 Hz)
     threads: int = 0  # mujoco.batch threads; 0: all cores
+    # the constraint solver's iterations and line-search iterations; None: the MJCF's (4 and 8, for speed).
+    # More iterations approach the converged solution (the robustness suite's check)
+    solver_iterations: Optional[int] = None
+    ls_iterations: Optional[int] = None
 
 
 @dataclass
