@@ -21,7 +21,6 @@ import torch
 from legged_gym.actuators import BiomechanicalActuatorCfg
 from legged_gym.evaluation.falls import FallDetector
 
-SETTLE_S = 2.0
 STANDING = ["terrain.mesh_type=plane", "init_state.standing_fraction=1.0", "init_state.joint_scale_range=[1,1]",
             "env.episode_length_s=1000"]
 LIMIT_HIT_RAD = 0.01  # a joint this close to (or beyond) its hard limit has hit it
@@ -34,6 +33,7 @@ class ConditionResult:
     key: str
     value: float
     safety: dict
+    trace: dict  # the condition's first robot over the phase: t, height, per-leg mean |tau|, its onset
 
 
 class SafetyMeter:
@@ -65,18 +65,17 @@ class SafetyMeter:
         return out
 
 
-def run_batch(scenario, env, policy, conditions: list[dict], trials: int, seed: int,
-              settle_s: float = SETTLE_S) -> list[ConditionResult]:
+def run_batch(scenario, env, policy, conditions: list[dict], trials: int, seed: int) -> list[ConditionResult]:
     """One batch of robots (`trials` per condition) through settle and phase."""
     n = env.num_envs
     merged = {f"{key}_per_robot": np.repeat([c[key] for c in conditions], trials)
               for key in conditions[0] if key not in ("label", "overrides")}
     scenario.setup(env, merged, np.random.default_rng(seed))
     obs = env.get_observations()
-    t = -settle_s
+    t = -scenario.settle_s
     falls, meter = FallDetector(n, 0.0), SafetyMeter(env)
     ended = np.zeros(n, dtype=bool)
-    heights, vx_err, xs, reward = [], [], [], np.zeros(n)
+    heights, vx_err, xs, legs, times, reward = [], [], [], [], [], np.zeros(n)
     while t < scenario.duration_s - 1e-9:
         commands = np.zeros((n, 3)) if t < 0 else scenario.commands(t, n)
         env.set_fixed_commands(torch.from_numpy(commands).float(), observe=False)  # seen from the next step
@@ -93,6 +92,8 @@ def run_batch(scenario, env, policy, conditions: list[dict], trials: int, seed: 
             scenario.measure(env, t)
             heights.append(env.base_height.numpy().copy())
             xs.append(env.base_pos[:, 0].numpy().copy())
+            legs.append(env.actuator.tau.abs().reshape(n, -1, 3).mean(2).numpy())
+            times.append(t)
             vx_err.append(np.abs(env.base_lin_vel[:, 0].numpy() - commands[:, 0]))
             reward += rewards.numpy()
     record = {"height": np.stack(heights), "x": np.stack(xs), "vx_err": np.stack(vx_err), "reward": reward,
@@ -103,12 +104,15 @@ def run_batch(scenario, env, policy, conditions: list[dict], trials: int, seed: 
         robots = np.arange(i * trials, (i + 1) * trials)
         sub = {k: (v[:, robots] if v.ndim == 2 else v[robots]) for k, v in record.items()}
         key, value = scenario.key_figure(sub)
+        first = robots[0]
+        trace = {"t": np.array(times), "height": record["height"][:, first], "tau_leg": np.stack(legs)[:, first],
+                 "onset": float(getattr(scenario, "onset", np.zeros(n))[first])}
         results.append(ConditionResult(condition["label"], float(succeeded[robots].mean()), key, value,
-                                       meter.figures(robots)))
+                                       meter.figures(robots), trace))
     return results
 
 
-def run_scenario(scenario, make, trials: int, seed: int, settle_s: float = SETTLE_S) -> list[ConditionResult]:
+def run_scenario(scenario, make, trials: int, seed: int) -> list[ConditionResult]:
     """All conditions of a scenario; `make(num_envs, overrides)` returns (env, policy)."""
     groups: dict[tuple, list[dict]] = {}
     for condition in scenario.conditions():
@@ -116,7 +120,7 @@ def run_scenario(scenario, make, trials: int, seed: int, settle_s: float = SETTL
     results = []
     for overrides, conditions in groups.items():
         env, policy = make(trials * len(conditions), [*STANDING, *overrides])
-        results += run_batch(scenario, env, policy, conditions, trials, seed, settle_s)
+        results += run_batch(scenario, env, policy, conditions, trials, seed)
     return results
 
 

@@ -21,8 +21,8 @@ GRAVITY = 9.81
 
 class Scenario:
     name = ""
-    duration_s = 6.0  # after the settle
-    trials = 32
+    settle_s = 2.0  # standing still before the phase
+    duration_s = 6.0  # the phase, after the settle
 
     def conditions(self) -> list[dict]:
         """One dict per condition: its label and the env overrides it needs."""

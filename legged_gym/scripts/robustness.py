@@ -12,11 +12,13 @@ fall, no ended episode and no diverged simulation during the phase. The last
 line is `robustness: <scenario>=<success fraction> ...`.
 """
 
+import json
 import sys
 import time
 from pathlib import Path
 
 from legged_gym import LEGGED_GYM_ROOT_DIR
+from legged_gym.evaluation import figures
 from legged_gym.evaluation.policies import add_policy_args, load_exported, load_policy, resolve_pretrained
 from legged_gym.evaluation.robustness import run_scenario, solver_settings, summary_line, table
 from legged_gym.evaluation.scenarios import SCENARIOS
@@ -77,6 +79,10 @@ def write_report(path: Path, per_policy: dict, solver: str, argv_line: str, seco
     for policy, results in per_policy.items():
         cells = [f"{sum(r.success for r in results[n]) / len(results[n]):.2f}" for n in names]
         lines.append(f"| {policy} | " + " | ".join(cells) + " |")
+    for name, caption in (("single_leg_failure", "single-leg failure, one robot per policy"),
+                          ("side_push", "push success against dv")):
+        if name in names:
+            lines += ["", f"![{caption}](robustness_{name}.png)"]
     for policy, results in per_policy.items():
         lines += ["", f"## {policy}", "", "```", table(results), summary_line(results), "```"]
     path.write_text("\n".join(lines) + "\n")
@@ -105,9 +111,15 @@ def main(argv=None) -> int:
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
-    write_report(Path(args.report), per_policy, solver,
+    report = Path(args.report)
+    write_report(report, per_policy, solver,
                  "python legged_gym/scripts/robustness.py " + " ".join(argv or sys.argv[1:]), time.perf_counter() - start)
-    print(f"Report: {args.report}")
+    joint_names = json.loads((folder / "deploy.json").read_text())["joint_names"]
+    if "single_leg_failure" in names:
+        figures.single_leg_failure(per_policy, report.with_name("robustness_single_leg_failure.png"), joint_names)
+    if "side_push" in names:
+        figures.push_success(per_policy, report.with_name("robustness_side_push.png"))
+    print(f"Report: {report} (figures beside it)")
     return 0
 
 

@@ -108,11 +108,7 @@ def test_the_whole_suite_runs_and_reports_every_scenario(tmp_path):
 
     results = {}
     for name, cls in SCENARIOS.items():
-        scenario = cls()
-        scenario.duration_s = 0.2
-        if hasattr(scenario, "onset_s"):
-            scenario.onset_s = (0.0, 0.05)
-        results[name] = run_scenario(scenario, make, trials=1, seed=0, settle_s=0.1)
+        results[name] = run_scenario(quick(cls)(), make, trials=1, seed=0)
     line = summary_line(results)
     assert line.split(": ")[1].split(" ")[0].startswith("single_leg_failure=")
     assert [kv.split("=")[0] for kv in line.split(": ")[1].split()] == list(SCENARIOS)
@@ -152,8 +148,9 @@ def test_the_tunnel_ceiling_is_0_30_m_above_the_floor_and_keeps_its_low_friction
     assert np.allclose(friction[:, pairs, 0], 0.1) and np.allclose(friction[:, ~pairs, 0], 0.9)
 
 
-def test_robustness_cli_runs_a_scenario_on_the_shipped_policy_and_names_its_solver(capsys):
+def test_robustness_cli_runs_a_scenario_on_the_shipped_policy_and_names_its_solver(capsys, monkeypatch):
     from legged_gym.scripts import robustness
+    monkeypatch.setattr(robustness, "SCENARIOS", {name: quick(cls) for name, cls in SCENARIOS.items()})
     argv = ["--task", "go2_sata", "--pretrained", "--scenarios", "leg_sweep", "--trials", "1", "--sim_threads", "1",
             "--set", "sim.solver_iterations=6"]
     assert robustness.main(argv) == 0
@@ -161,3 +158,27 @@ def test_robustness_cli_runs_a_scenario_on_the_shipped_policy_and_names_its_solv
     assert out[-1].startswith("robustness: leg_sweep=")
     assert any(line.startswith("solver: NEWTON iterations=6 ls_iterations=8") for line in out)
     assert robustness.main(["--scenarios", "nope"]) == 2
+
+
+def test_all_writes_the_report_and_its_figures(tmp_path, monkeypatch):
+    from legged_gym.scripts import robustness
+    report = tmp_path / "robustness.md"
+    argv = ["--all", "--scenarios", "single_leg_failure,side_push", "--trials", "1", "--sim_threads", "1",
+            "--report", str(report)]
+    monkeypatch.setattr(robustness, "SCENARIOS", {name: quick(cls) for name, cls in SCENARIOS.items()})
+    assert robustness.main(argv) == 0
+    text = report.read_text()
+    assert "| go2_sata |" in text and "| go2_sata_turning |" in text and "solver: NEWTON" in text
+    for figure in ("robustness_single_leg_failure.png", "robustness_side_push.png"):
+        assert (tmp_path / figure).stat().st_size > 5_000 and figure in text
+
+
+def quick(cls):
+    """The scenario with a 0.3 s phase and onsets at its start, for a fast end-to-end run."""
+    def make():
+        scenario = cls()
+        scenario.duration_s, scenario.settle_s = 0.3, 0.1
+        if hasattr(scenario, "onset_s"):
+            scenario.onset_s = (0.0, 0.05)
+        return scenario
+    return make
