@@ -48,7 +48,9 @@ class SafetyMeter:
         self.limit_hit = torch.zeros(n, dtype=torch.bool)
         self.last_v = None
 
-    def update(self, env) -> None:
+    def update(self, env, active: torch.Tensor) -> None:
+        """Peaks of this step over the `active` robots (a robot whose episode ended was reset: its state
+        after that is not the disturbance's)."""
         tau, qdot = env.actuator.tau, env.dof_vel
         v = torch.from_numpy(env.sim.qvel[:, 0:3]).float()
         acc = (v - self.last_v).norm(dim=1) / env.step_dt if self.last_v is not None else torch.zeros(len(v))
@@ -56,8 +58,8 @@ class SafetyMeter:
         for key, value in (("tau_ratio", (tau.abs() / self.bound).amax(1)),
                            ("qdot_ratio", (qdot.abs() / self.qdot_limit).amax(1)),
                            ("power_w", (tau * qdot).abs().sum(1)), ("base_acc", torch.nan_to_num(acc))):
-            self.peaks[key] = torch.maximum(self.peaks[key], value)
-        self.limit_hit |= ((env.dof_pos <= self.lo) | (env.dof_pos >= self.hi)).any(1)
+            self.peaks[key] = torch.where(active, torch.maximum(self.peaks[key], value), self.peaks[key])
+        self.limit_hit |= active & ((env.dof_pos <= self.lo) | (env.dof_pos >= self.hi)).any(1)
 
     def figures(self, robots: np.ndarray) -> dict:
         out = {k: float(v.numpy()[robots].max()) for k, v in self.peaks.items()}
@@ -88,7 +90,7 @@ def run_batch(scenario, env, policy, conditions: list[dict], trials: int, seed: 
         falls.update(env.base_height.numpy(), env.termination_flags["flipped"].numpy())
         if t > 0:
             ended |= dones.numpy() & ~env.time_out_buf.numpy() | env.diverged.numpy()
-            meter.update(env)
+            meter.update(env, torch.from_numpy(~ended))
             scenario.measure(env, t)
             heights.append(env.base_height.numpy().copy())
             xs.append(env.base_pos[:, 0].numpy().copy())
