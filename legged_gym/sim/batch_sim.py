@@ -42,10 +42,11 @@ def build_spec(asset_file: str, terrain: Terrain, dt: float, solver_iterations: 
 
 
 def add_ceiling(spec: mujoco.MjSpec, height: float, x_range: tuple[float, float]) -> str:
-    """A 5 cm slab whose underside is `height` above the ground over `x_range`, 2 m wide; its name."""
+    """A 0.5 m thick slab whose underside is `height` above the ground over `x_range`, 2 m wide (thick, so
+    that a robot pressing up into it cannot come out on top); its name."""
     (x0, x1), name = x_range, CEILING
-    spec.worldbody.add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_BOX, size=[(x1 - x0) / 2, 1.0, 0.025],
-                            pos=[(x0 + x1) / 2, 0.0, height + 0.025], contype=0, conaffinity=0,
+    spec.worldbody.add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_BOX, size=[(x1 - x0) / 2, 1.0, 0.25],
+                            pos=[(x0 + x1) / 2, 0.0, height + 0.25], contype=0, conaffinity=0,
                             rgba=[0.8, 0.5, 0.3, 0.5])
     return name
 
