@@ -27,6 +27,12 @@ from legged_gym.utils.config import ConfigError
 from legged_gym.utils.runs import LOG_ROOT, PRETRAINED_ROOT
 
 REPORT = Path(LEGGED_GYM_ROOT_DIR) / "docs" / "robustness.md"
+# the paper's Table IV: 5 trials each on the real Go2, no push impulse, stomp force or success rule given
+PAPER_TABLE_IV = {
+    "paper: SATA (real robot)": {"side_push": 1.0, "soft_terrain": 1.0, "tunnel": 1.0, "vertical_stomp": 1.0},
+    "paper: vanilla position policy (real robot)": {"side_push": 0.8, "soft_terrain": 0.4, "tunnel": 0.0,
+                                                    "vertical_stomp": 0.2},
+}
 
 
 def parse_args(argv=None):
@@ -79,6 +85,8 @@ def write_report(path: Path, per_policy: dict, solver: str, argv_line: str, seco
     for policy, results in per_policy.items():
         cells = [f"{sum(r.success for r in results[n]) / len(results[n]):.2f}" for n in names]
         lines.append(f"| {policy} | " + " | ".join(cells) + " |")
+    for policy, rates in PAPER_TABLE_IV.items():
+        lines.append(f"| {policy} | " + " | ".join(f"{rates[n]:.2f}" if n in rates else "-" for n in names) + " |")
     for name, caption in (("single_leg_failure", "single-leg failure, one robot per policy"),
                           ("side_push", "push success against dv")):
         if name in names:
