@@ -1,7 +1,8 @@
 """Roll out a trained policy at full capacity; video, torque plot, viewer; export it for deployment.
 
     python legged_gym/scripts/play.py --task=go2_sata [--load_run RUN] [--checkpoint N | --policy DIR | --pretrained]
-        [--num_envs 16] [--seconds 10] [--command 1.0,0,0] [--nominal] [--video out.mp4] [--plot out.png] [--viewer]
+        [--num_envs 16] [--seconds 10] [--command 1.0,0,0] [--nominal] [--video out.mp4] [--plot out.png]
+        [--gait gait.png] [--viewer]
 
 Deployment conditions: G = 1 (tau_end, f_end, full-capacity rewards), the
 actor sees the estimated velocity, no pushes, no action/observation loss, no
@@ -23,6 +24,7 @@ import numpy as np
 import torch
 
 from legged_gym.evaluation.falls import FallDetector
+from legged_gym.evaluation.gait import coherent, foot_contacts, gait_figures, plot_timeline
 from legged_gym.evaluation.policies import NOMINAL, add_policy_args, load_exported, load_policy, resolve_pretrained
 from legged_gym.evaluation.summary import Summary
 from legged_gym.utils import cli
@@ -40,6 +42,7 @@ def parse_args(argv=None):
     p.add_argument("--command", type=parse_command, help="fixed command vx,vy,yaw (default: the task's sampling)")
     p.add_argument("--video", help="write an MP4 of robot 0 (offscreen, MUJOCO_GL=egl)")
     p.add_argument("--plot", help="write a PNG of one leg's actions, torques, joint velocities and fatigue")
+    p.add_argument("--gait", help="write a PNG of robot 0's foot-contact timeline and print its gait figures")
     p.add_argument("--viewer", action="store_true", help="MuJoCo's interactive viewer (needs a display)")
     p.add_argument("--nominal", action="store_true",
                    help="the exported scene's robot, as deploy_mujoco.py runs it: no mass, friction, joint or fatigue randomization")
@@ -50,7 +53,7 @@ def parse_args(argv=None):
 
 
 def check_outputs(args) -> None:
-    for out in (args.video, args.plot):
+    for out in (args.video, args.plot, args.gait):
         if out and not Path(out).resolve().parent.is_dir():
             raise ConfigError(f"Folder of '{out}' does not exist; create it or choose another path.")
     if args.viewer and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
@@ -114,7 +117,8 @@ def run(env, policy, args, summary: Summary, trace: dict, video=None, viewer=Non
                     (v_est.cpu() - true_v).norm(dim=1).numpy())
         for key, value in (("t", t), ("action", env.actuator.torque_request(actions[0, :3].cpu())),
                            ("tau", env.actuator.tau[0, :3]), ("qdot", env.dof_vel[0, :3]),
-                           ("zeta", env.actuator.zeta[0, :3])):
+                           ("zeta", env.actuator.zeta[0, :3]), ("contacts", foot_contacts(env)[0]),
+                           ("dt", env.step_dt)):
             trace.setdefault(key, []).append(np.asarray(value))
         if video is not None:
             video.maybe_capture(t)
@@ -122,6 +126,21 @@ def run(env, policy, args, summary: Summary, trace: dict, video=None, viewer=Non
             if not viewer.is_running():
                 break
             viewer.sync_from(env)
+
+
+def report_gait(trace: dict, path: str, command) -> None:
+    """Robot 0's contact timeline after the first 2 s (standing up), as a PNG and its gait figures."""
+    dt = float(trace["dt"][-1])
+    contacts = np.array(trace["contacts"])[int(round(2.0 / dt)):]
+    if len(contacts) < 2:
+        print("gait: too short a rollout after the first 2 s; use --seconds 4 or more")
+        return
+    plot_timeline(contacts, dt, path, title=f"command {command}:")
+    f = gait_figures(contacts, dt)
+    print(f"gait: duty={','.join(f'{d:.2f}' for d in f['duty'])} diagonal_sync="
+          f"{','.join(f'{s:.2f}' for s in f['diagonal_sync'])} alternation={f['alternation']:.2f} "
+          f"duty_spread={f['duty_spread']:.2f} steps_per_s={f['steps_per_s']:.2f} coherent={coherent(f)}")
+    print(f"Gait: {path}")
 
 
 def plot_leg(trace: dict, path: str, joint_names) -> None:
@@ -217,6 +236,8 @@ def main(argv=None) -> int:
     if args.plot:
         plot_leg(trace, args.plot, env.joint_names)
         print(f"Plot: {args.plot}")
+    if args.gait:
+        report_gait(trace, args.gait, args.command)
     return 0
 
 

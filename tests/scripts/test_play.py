@@ -186,3 +186,11 @@ def test_truncated_checkpoints_are_skipped_or_named(log_root, tmp_path, capsys):
     assert "skipping unreadable checkpoint" in capsys.readouterr().err
     assert play.main([*args, "--checkpoint", "1"]) == 2
     assert "Cannot read checkpoint" in capsys.readouterr().err
+
+
+def test_gait_figure_and_line_from_a_rollout(log_root, tmp_path, capsys):
+    out = tmp_path / "gait.png"
+    assert play.main(play_args(log_root, "--seconds", "2.5", "--gait", str(out), "--command", "0.5,0,0")) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert any(line.startswith("gait: duty=") and "coherent=" in line for line in lines)
+    assert out.stat().st_size > 5_000
