@@ -11,6 +11,7 @@ component above 1 N). From a (steps, 4) contact timeline of one robot:
   while the feet of each agree (a trot: high; a walk or a shuffle: low);
 - duty spread: the largest minus the smallest duty factor (asymmetry across legs);
 - steps per second: touchdowns over all feet per second.
+Lifts and touches shorter than 20 ms are removed first (contact chatter).
 """
 
 import numpy as np
@@ -26,9 +27,24 @@ def foot_contacts(env) -> np.ndarray:
     return env.sim.cfrc_ext[:, ids, 5] > CONTACT_N
 
 
-def gait_figures(contacts: np.ndarray, dt: float) -> dict:
-    """Gait numbers of one robot's (steps, 4) contact timeline sampled every `dt` seconds."""
-    c = np.asarray(contacts, dtype=bool)
+def debounce(contacts: np.ndarray, dt: float, min_phase_s: float) -> np.ndarray:
+    """Contacts with lifts, then touches, shorter than `min_phase_s` removed (a foot bouncing in stance at
+    200 Hz is still in stance); runs at either end of the timeline are kept."""
+    c = np.asarray(contacts, dtype=bool).copy()
+    shortest = max(int(round(min_phase_s / dt)), 1)
+    for state in (False, True):
+        for column in c.T:
+            edges = np.flatnonzero(np.diff(np.r_[-1, column.astype(np.int8), -1]))
+            for start, stop in zip(edges[:-1], edges[1:]):
+                if column[start] == state and stop - start < shortest and start > 0 and stop < len(column):
+                    column[start:stop] = not state
+    return c
+
+
+def gait_figures(contacts: np.ndarray, dt: float, min_phase_s: float = 0.02) -> dict:
+    """Gait numbers of one robot's (steps, 4) contact timeline sampled every `dt` seconds, after removing
+    lifts and touches shorter than `min_phase_s`."""
+    c = debounce(contacts, dt, min_phase_s)
     duty = c.mean(0)
     sync = [float((c[:, a] == c[:, b]).mean()) for a, b in DIAGONALS]
     (a1, b1), (a2, b2) = DIAGONALS
@@ -52,7 +68,7 @@ def plot_timeline(contacts: np.ndarray, dt: float, path, title: str = "") -> Non
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from pathlib import Path
-    c = np.asarray(contacts, dtype=bool)
+    c = debounce(contacts, dt, 0.02)
     fig, ax = plt.subplots(figsize=(10, 2.4))
     ax.imshow(c.T, aspect="auto", cmap="Greys", interpolation="nearest", extent=(0, len(c) * dt, 3.5, -0.5))
     ax.set_yticks(range(4), [f.split("_")[0] for f in FEET])

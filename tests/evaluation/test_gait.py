@@ -42,3 +42,10 @@ def test_standing_still_is_not_a_gait():
     f = gait_figures(np.ones((800, 4), dtype=bool), DT)
     assert f["duty"] == [1.0] * 4 and f["alternation"] == 0.0 and f["steps_per_s"] == 0.0
     assert not coherent(f)
+
+
+def test_contact_chatter_in_stance_does_not_count_as_steps():
+    c = trot(seconds=20.0)
+    noisy = c.copy()
+    noisy[3::7, 0] &= False  # one-sample lifts in FL's stance
+    assert gait_figures(noisy, DT)["steps_per_s"] == pytest.approx(gait_figures(c, DT)["steps_per_s"])
