@@ -30,6 +30,7 @@ from legged_gym.evaluation.summary import Summary
 from legged_gym.utils import cli
 from legged_gym.utils.cli import parse_command
 from legged_gym.utils.config import ConfigError
+from legged_gym.sim.batch_sim import build_spec
 from legged_gym.utils.export import export_policy
 from legged_gym.utils.runs import LOG_ROOT
 
@@ -61,15 +62,18 @@ def check_outputs(args) -> None:
 
 
 class VideoRecorder:
-    """Robot 0 through the model's tracking camera, to a temporary file renamed when complete."""
+    """Robot 0 through the model's tracking camera, to a temporary file renamed when complete.
+
+    It draws a copy of the scene whose ground is only the terrain within VIEW_HALF_M of the robot,
+    rebuilt when the robot walks out of its middle: drawing the whole heightfield took 0.57 s a frame.
+    """
+
+    VIEW_HALF_M = 6.0
 
     def __init__(self, env, path: str, seconds: float, width=640, height=480):
         import imageio.v2 as imageio
-        import mujoco
-        self.env, self.path = env, Path(path)
-        self.model = env.sim.batch.get_model(0)
-        self.data = mujoco.MjData(self.model)
-        self.renderer = mujoco.Renderer(self.model, height, width)
+        self.env, self.path, self.size = env, Path(path), (height, width)
+        self.renderer, self.centre = None, None
         self.tmp = self.path.with_name(f".{self.path.stem}.part{self.path.suffix}")
         self.writer = imageio.get_writer(self.tmp, fps=FPS, codec="libx264", macro_block_size=8)
         self.frames, self.next_t, self.max_frames = 0, 0.0, int(round(seconds * FPS))
@@ -78,16 +82,31 @@ class VideoRecorder:
         import mujoco
         if t + 1e-9 < self.next_t or self.frames >= self.max_frames:
             return
-        self.env.sim.batch.get_data(0, self.data)
+        xy = self.env.sim.qpos[0, 0:2]
+        if self.centre is None or np.abs(xy - self.centre).max() > self.VIEW_HALF_M / 2:
+            self._build_view(xy)
+        self.data.qpos[:], self.data.qvel[:] = self.env.sim.qpos[0], self.env.sim.qvel[0]
         mujoco.mj_forward(self.model, self.data)
         self.renderer.update_scene(self.data, camera="track")
         self.writer.append_data(self.renderer.render())
         self.frames += 1
         self.next_t += 1.0 / FPS
 
+    def _build_view(self, xy: np.ndarray) -> None:
+        import mujoco
+        cfg = self.env.cfg
+        view = self.env.terrain.window(xy, self.VIEW_HALF_M)
+        self.model = build_spec(cfg.asset.file, view, cfg.sim.dt).compile()
+        self.data = mujoco.MjData(self.model)
+        if self.renderer is not None:
+            self.renderer.close()
+        self.renderer = mujoco.Renderer(self.model, *self.size)
+        self.centre = xy.copy()
+
     def close(self, ok: bool) -> None:
         self.writer.close()
-        self.renderer.close()
+        if self.renderer is not None:
+            self.renderer.close()
         if ok:
             self.tmp.replace(self.path)
         else:

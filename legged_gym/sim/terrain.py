@@ -63,6 +63,7 @@ class Terrain:
         if cfg.mesh_type not in ("plane", "heightfield"):
             raise ConfigError(f"terrain.mesh_type must be 'plane' or 'heightfield', got '{cfg.mesh_type}'.")
         self.cfg = cfg
+        self.origin = (0.0, 0.0)  # [m] world position of the first height sample
         if cfg.mesh_type == "plane":
             self.heights = torch.zeros(2, 2)
             self.spacing = 1.0
@@ -104,6 +105,21 @@ class Terrain:
         y, x = torch.meshgrid(pts, pts, indexing="ij")
         return bilinear(noise, x, y, cfg.roughness_cell).numpy()
 
+    def window(self, centre_xy, half_size: float) -> "Terrain":
+        """A copy holding only the samples within `half_size` of `centre_xy` (for drawing: the whole
+        heightfield takes 0.57 s a frame in software GL); the plane is returned as it is."""
+        if self.cfg.mesh_type == "plane":
+            return self
+        ny, nx = self.heights.shape
+        n = int(round(half_size / self.spacing))
+        ix, iy = (int(np.clip(round(c / self.spacing), 0, size - 1)) for c, size in zip(centre_xy, (nx, ny)))
+        x0, x1, y0, y1 = max(ix - n, 0), min(ix + n + 1, nx), max(iy - n, 0), min(iy + n + 1, ny)
+        view = Terrain.__new__(Terrain)
+        view.cfg, view.spacing, view.tile_centres = self.cfg, self.spacing, self.tile_centres
+        view.heights = self.heights[y0:y1, x0:x1]
+        view.origin = (x0 * self.spacing, y0 * self.spacing)
+        return view
+
     def add_to_spec(self, spec: mujoco.MjSpec) -> str:
         """Add the ground geom to a model spec; returns its name."""
         name = FLOOR
@@ -127,7 +143,8 @@ class Terrain:
         spec.add_hfield(name="terrain", size=[half_x, half_y, span, 0.5], nrow=ny, ncol=nx,
                         userdata=normalized.ravel().tolist())
         spec.worldbody.add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_HFIELD, hfieldname="terrain",
-                                pos=[half_x, half_y, lo], contype=0, conaffinity=0, material="grid")
+                                pos=[self.origin[0] + half_x, self.origin[1] + half_y, lo], contype=0, conaffinity=0,
+                                material="grid")
         return name
 
     def height_at(self, x: torch.Tensor, y: torch.Tensor) -> torch.Tensor:

@@ -1,3 +1,4 @@
+import mujoco
 import numpy as np
 import pytest
 import torch
@@ -52,3 +53,14 @@ def test_unknown_mesh_type_is_a_clear_error():
     from legged_gym.utils.config import ConfigError
     with pytest.raises(ConfigError, match="mesh_type"):
         Terrain(TerrainCfg(mesh_type="trimesh"), np.random.default_rng(0))
+
+
+def test_a_window_holds_the_samples_around_a_point_and_draws_where_they_lie():
+    terrain = Terrain(TerrainCfg(num_rows=2, num_cols=2), np.random.default_rng(0))
+    view = terrain.window((9.0, 7.0), 2.0)
+    assert view.heights.shape == (41, 41) and view.origin == pytest.approx((7.0, 5.0))
+    assert torch.equal(view.heights, terrain.heights[50:91, 70:111])
+    model = build_spec(MJCF, view, 0.005).compile()
+    floor = model.geom("floor").id
+    assert model.geom_pos[floor, :2] == pytest.approx([9.0, 7.0])  # the hfield is centred on its geom
+    assert model.hfield_nrow[0] == 41 and model.geom_type[floor] == mujoco.mjtGeom.mjGEOM_HFIELD
