@@ -9,12 +9,24 @@ from legged_gym.scripts import deploy_mujoco, evaluate, play
 from legged_gym.utils.runs import PRETRAINED_ROOT
 
 
-@pytest.mark.parametrize("task", ["go2_sata", "go2_sata_turning"])
+@pytest.mark.parametrize("task", ["go2_sata", "go2_sata_turning", "go2_sata_fast"])
 def test_shipped_export_is_complete_and_small(task):
     folder = PRETRAINED_ROOT / task
     for name in ("policy.pt", "policy.onnx", "deploy.json", "scene.xml", "README.md"):
         assert (folder / name).is_file(), name
-    assert sum(f.stat().st_size for f in folder.iterdir()) < 5_000_000
+    assert sum(f.stat().st_size for f in folder.iterdir() if f.is_file()) < 5_000_000
+
+
+def test_shipped_training_checkpoint_resumes_ppo(tmp_path):
+    from legged_gym.scripts import train
+    folder = PRETRAINED_ROOT / "go2_sata_fast" / "training"
+    argv = ["--task", "go2_sata_fast", "--log_root", str(tmp_path), "--resume", "--load_run", str(folder),
+            "--num_envs", "16", "--sim_threads", "1", "--max_iterations", "1", "--set", "terrain.mesh_type=plane",
+            "--set", "train.runner.torch_compile_mode=null"]
+    assert train.main(argv) == 0  # PPO continues from the shipped state (critic, optimizers, growth step)
+    (run,) = (tmp_path / "go2_sata_fast").iterdir()
+    assert {p.name for p in run.glob("model_*.pt")} == {"model_800.pt"}  # iteration 800 run again, saved
+
 
 
 def play_shipped(num_envs: int, overrides=(), task="go2_sata", command="1.0,0,0"):
