@@ -5,8 +5,8 @@ env overrides share one batch. Robots stand on flat ground, settle 2 s with a
 zero command, then the scenario's phase runs. A robot fails, unless its
 scenario says otherwise, if it falls (flipped, or its base below 0.12 m for
 1 s), the task ends its episode (e.g. a joint held beyond its limit, the base
-touching the ground) or its simulation diverges: a blow-up is a failure, never
-a success. The safety
+touching the ground) or its simulation diverges or blows up unflagged (the base
+below the floor or faster than 10 m/s): a blow-up is a failure, never a success. The safety
 figures cover the phase: peak |tau| over the motor bound, peak |qdot| over the
 Go2's joint-velocity limits, peak mechanical power sum |tau qdot|, peak base
 acceleration and the share of robots that hit a hard joint limit.
@@ -24,6 +24,7 @@ from legged_gym.evaluation.falls import FallDetector
 STANDING = ["terrain.mesh_type=plane", "init_state.standing_fraction=1.0", "init_state.joint_scale_range=[1,1]",
             "env.episode_length_s=1000"]
 LIMIT_HIT_RAD = 0.01  # a joint this close to (or beyond) its hard limit has hit it
+BLOWN_UP_MPS = 10.0  # [m/s] no Go2 base moves this fast by itself
 
 
 @dataclass
@@ -67,6 +68,13 @@ class SafetyMeter:
         return out
 
 
+def blown_up(env) -> np.ndarray:
+    """(n,) robots whose state is no longer physical though MuJoCo did not flag it: the base below the
+    floor or faster than BLOWN_UP_MPS (a robot squeezed between floor and ceiling can be launched)."""
+    speed = np.linalg.norm(env.sim.qvel[:, 0:3], axis=1)
+    return (env.base_height.numpy() < 0.0) | ~(speed < BLOWN_UP_MPS)
+
+
 def run_batch(scenario, env, policy, conditions: list[dict], trials: int, seed: int) -> list[ConditionResult]:
     """One batch of robots (`trials` per condition) through settle and phase."""
     n = env.num_envs
@@ -89,7 +97,7 @@ def run_batch(scenario, env, policy, conditions: list[dict], trials: int, seed: 
         falls.dt = env.step_dt
         falls.update(env.base_height.numpy(), env.termination_flags["flipped"].numpy())
         if t > 0:
-            ended |= dones.numpy() & ~env.time_out_buf.numpy() | env.diverged.numpy()
+            ended |= dones.numpy() & ~env.time_out_buf.numpy() | env.diverged.numpy() | blown_up(env)
             meter.update(env, torch.from_numpy(~ended))
             scenario.measure(env, t)
             heights.append(env.base_height.numpy().copy())

@@ -182,3 +182,11 @@ def quick(cls):
             scenario.onset_s = (0.0, 0.05)
         return scenario
     return make
+
+
+def test_a_robot_launched_or_below_the_floor_counts_as_blown_up():
+    from legged_gym.evaluation.robustness import blown_up
+    env = make_env(num_envs=3)
+    env.sim.qvel[1, 0] = 25.0
+    env.base_height[2] = -0.5
+    assert blown_up(env).tolist() == [False, True, True]
