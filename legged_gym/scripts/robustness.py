@@ -111,7 +111,10 @@ def main(argv=None) -> int:
             print(summary_line(results))
             return 0
         per_policy = {}
-        for folder in sorted(p for p in PRETRAINED_ROOT.glob("*") if (p / "deploy.json").is_file()):
+        shipped = sorted(p for p in PRETRAINED_ROOT.glob("*") if (p / "deploy.json").is_file())
+        if not shipped:
+            raise ConfigError(f"No shipped policy in {PRETRAINED_ROOT}; run one with --policy or --load_run.")
+        for folder in shipped:
             args.task, args.policy, args.pretrained, args.load_run = folder.name, str(folder), False, None
             print(f"== {folder.name}", flush=True)
             per_policy[folder.name], solver = run_policy(args, names)
