@@ -19,9 +19,12 @@ import copy
 import json
 from pathlib import Path
 
+import mujoco
+import numpy as np
 import torch
 from torch import nn
 
+from legged_gym.deploy.observation import FORMAT_VERSION
 from legged_gym.envs.go2.go2_robot import ACC_SCALE
 from legged_gym.sim.batch_sim import build_spec, set_joint_ranges
 from legged_gym.sim.terrain import Terrain, TerrainCfg
@@ -69,31 +72,90 @@ class ExportedPolicy:
         return self.graph.estimate_velocity(history)
 
 
-def deploy_spec(env) -> dict:
+# What each observation name is on a robot: (deploy.json source, frame, units, meaning)
+ENTRY_MEANING = {
+    "w": ("imu.gyroscope", "base", "rad/s", "base angular velocity, as the IMU gyroscope reads it"),
+    "g": ("imu.quaternion", "base", "1", "gravity direction (0, 0, -1) rotated into the base frame by the inverse "
+          "of the IMU orientation quaternion (w, x, y, z)"),
+    "q - q_default": ("joints.position", "joint", "rad", "joint angle minus default_joint_pos"),
+    "qdot": ("joints.velocity", "joint", "rad/s", "joint velocity"),
+    "cmd": ("command", "base, heading-aligned", "m/s, m/s, rad/s", "the operator's command [vx, vy, yaw rate]"),
+    "tau": ("actuator.tau", "joint", "N m", "the actuator's torque at the last physics substep of the previous "
+            "policy step, after its clip to torque_bound (before any safety ramp); zeros before the first step"),
+    "zeta": ("actuator.zeta", "joint", "N m s", "the actuator's fatigue after that substep; zeros at start"),
+    "last_action": ("policy.action", "joint", "1", "the policy's previous output, after the action clip; "
+                    "zeros at start"),
+    "acc": ("imu.accelerometer", "base (IMU site)", "m/s^2", "specific force as an accelerometer reads it: "
+            "gravity included, +9.81 on z when the robot rests level"),
+}
+
+
+def _entries(names, scales: dict, sizes: dict) -> list[dict]:
+    out = []
+    for name in names:
+        source, frame, units, meaning = ENTRY_MEANING[name]
+        out.append({"name": name, "size": sizes[name], "source": source, "frame": frame, "units": units,
+                    "scale": scales[name], "meaning": meaning})
+    return out
+
+
+def deploy_spec(env, start_qpos: list[float]) -> dict:
+    """deploy.json: everything a robot-side implementation needs, with no guessing (format 2)."""
     cfg = env.cfg
     s = cfg.obs_scales
     layout = list(env.OBS_LAYOUT[1:])  # v comes from the estimator
-    scales = env.observation_scales()
+    scales = env.observation_scales() | {"acc": ACC_SCALE}
+    sizes = env._observation_sizes() | {"acc": 3}
     return {
+        "format_version": FORMAT_VERSION,
         "task": cfg.name,
         "policy": {"torchscript": "policy.pt", "onnx": "policy.onnx",
                    "inputs": {"obs": env.num_obs - 3, "history": env.history.shape[1] * env.history.shape[2]},
-                   "output": f"action a, before the {env.actuator.deploy_spec(0.0)['type']} actuator"},
+                   "output": f"action a, before the {env.actuator.deploy_spec(0.0)['type']} actuator; "
+                             "clip it to +-control.action_clip"},
         "joint_names": env.joint_names,
+        "joint_limits": env.dof_limits.tolist(),
         "default_joint_pos": env.default_dof_pos.tolist(),
         "observation": {
-            "layout": layout,
-            "scales": {name: scales[name] for name in layout} | {"acc": ACC_SCALE},
-            "velocity_scale": s.lin_vel,
+            "order": "the entries' scaled values concatenated in this order, then clipped to +-clip",
+            "entries": _entries(layout, scales, sizes),
             "clip": s.clip_observations,
-            "history_length": env.history.shape[1],
-            "history_frame": HISTORY_FRAME,
+        },
+        "history": {
+            "length": env.history.shape[1],
+            "order": "oldest frame first, the current frame last; flattened frame by frame",
+            "initial_fill": "at the first policy step, every frame is a copy of that step's frame",
+            "timing": "each policy step, the current frame is appended (the oldest dropped) before the policy "
+                      "is called",
+            "clip": "none: the observation's clip does not apply to history frames",
+            "frame": _entries(HISTORY_FRAME, scales, sizes),
         },
         "actuator": env.actuator.deploy_spec(cfg.growth.tau_end),
-        "control": {"sim_dt": cfg.sim.dt, "policy_frequency": cfg.growth.f_end},
-        "start": "standing" if cfg.init_state.standing_fraction >= 1.0 else "lying",
+        "control": {
+            "sim_dt": cfg.sim.dt,
+            "policy_frequency": cfg.growth.f_end,
+            "action_clip": cfg.env.clip_actions,
+            "timing": "each policy step: read the sensors, build observation and history, call the policy; then "
+                      "every sim_dt, run the actuator on that instant's joint state with the action held",
+        },
+        "start": {"pose": "standing" if cfg.init_state.standing_fraction >= 1.0 else "lying",
+                  "keyframe": "start", "qpos": start_qpos},
         "scene": "scene.xml",
     }
+
+
+def start_qpos(model: mujoco.MjModel, joint_names, q_default) -> list[float]:
+    """The task's start: the default pose at the lowest base height where no geom touches the floor (lying flat
+    in go2_sata's pose, standing on the feet in go2_position's)."""
+    data = mujoco.MjData(model)
+    qadr = [model.joint(n).qposadr[0] for n in joint_names]
+    for z in np.arange(0.08, 0.4, 0.002):
+        data.qpos[:] = model.qpos0
+        data.qpos[2], data.qpos[qadr] = z, q_default
+        mujoco.mj_forward(model, data)
+        if all(data.contact[i].dist >= 0 for i in range(data.ncon)):
+            break
+    return data.qpos.tolist()
 
 
 def export_policy(actor, env, out_dir: Path) -> Path:
@@ -101,14 +163,31 @@ def export_policy(actor, env, out_dir: Path) -> Path:
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     policy = DeployPolicy(actor, env.cfg.obs_scales.lin_vel).to("cpu").eval()
-    spec = deploy_spec(env)
-    obs = torch.zeros(1, spec["policy"]["inputs"]["obs"])
-    history = torch.zeros(1, spec["policy"]["inputs"]["history"])
+    obs = torch.zeros(1, env.num_obs - 3)
+    history = torch.zeros(1, env.history.shape[1] * env.history.shape[2])
     torch.jit.script(policy).save(str(out_dir / "policy.pt"))
     torch.onnx.export(policy, (obs, history), str(out_dir / "policy.onnx"), input_names=["obs", "history"],
                       output_names=["action"], opset_version=18, dynamo=True, external_data=False, verbose=False)
-    (out_dir / "deploy.json").write_text(json.dumps(spec, indent=2))
+    write_deployment(env, out_dir)
+    return out_dir
+
+
+def write_deployment(env, out_dir: Path) -> None:
+    """scene.xml (the Go2 on flat ground, the task's joint limits, a `start` keyframe) and deploy.json."""
     scene = build_spec(env.cfg.asset.file, Terrain(TerrainCfg(mesh_type="plane"), None), env.cfg.sim.dt)
     set_joint_ranges(scene, env._joint_ranges(env.joint_names))
+    qpos = start_qpos(scene.compile(), env.joint_names, env.default_dof_pos.numpy())
+    scene.add_key(name="start", qpos=qpos)
     (out_dir / "scene.xml").write_text(scene.to_xml())
-    return out_dir
+    (out_dir / "deploy.json").write_text(json.dumps(_tidy(deploy_spec(env, qpos)), indent=2))
+
+
+def _tidy(value):
+    """Floats at float32's shortest decimal (the env computes in float32): 30.1, not 30.100000381469727."""
+    if isinstance(value, float):
+        return float(str(np.float32(value)))
+    if isinstance(value, dict):
+        return {k: _tidy(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_tidy(v) for v in value]
+    return value

@@ -22,9 +22,10 @@ def test_deploy_json_describes_the_pd_law_and_the_layout(position_log_root):
     spec = json.loads((export_dir / "deploy.json").read_text())
     a = spec["actuator"]
     assert a["type"] == "pd" and (a["stiffness"], a["damping"], a["action_scale"]) == (20.0, 0.5, 0.25)
-    assert spec["observation"]["layout"] == ["w", "g", "cmd", "q - q_default", "qdot", "last_action"]
+    assert [e["name"] for e in spec["observation"]["entries"]] == ["w", "g", "cmd", "q - q_default", "qdot",
+                                                                   "last_action"]
     assert spec["policy"]["inputs"] == {"obs": 45, "history": 363}
-    assert spec["control"]["policy_frequency"] == 50.0 and spec["start"] == "standing"
+    assert spec["control"]["policy_frequency"] == 50.0 and spec["start"]["pose"] == "standing"
     assert spec["default_joint_pos"][:3] == pytest.approx([0.1, 0.8, -1.5])
     scripted = torch.jit.load(str(export_dir / "policy.pt"))
     obs = env.get_observations()

@@ -5,7 +5,7 @@
     <flag island="disable"/>
   </option>
 
-  <size memory="256K"/>
+  <size memory="256K" nkey="1"/>
 
   <visual>
     <headlight ambient="0.4 0.4 0.4"/>
@@ -199,4 +199,8 @@
     <accelerometer site="imu" name="imu_acc"/>
     <framequat objtype="site" objname="imu" name="imu_quat"/>
   </sensor>
+
+  <keyframe>
+    <key name="start" qpos="0 0 0.144 1 0 0 0 0.1 1.45 -2.5 -0.1 1.45 -2.5 0.1 1.45 -2.5 -0.1 1.45 -2.5"/>
+  </keyframe>
 </mujoco>

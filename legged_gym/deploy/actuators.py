@@ -1,0 +1,60 @@
+"""The actuators as deploy.json describes them, for one robot in numpy: the biomechanical model and the PD law.
+
+Each runs every physics substep (sim_dt) with the policy's action held, on the
+joint state of that substep; `tau` is the torque it produced last (after the
+clip), the value the next observation reports.
+"""
+
+import numpy as np
+
+
+class BiomechanicalActuator:
+    def __init__(self, spec: dict):
+        a = spec["actuator"]
+        self.kappa, self.gamma, self.beta, self.tau_limit = a["kappa"], a["gamma"], a["beta"], a["tau_limit"]
+        self.stages = a["stages"]
+        self.qdot_limit, self.bound = np.array(a["qdot_limit"]), np.array(a["torque_bound"])
+        self.dt = spec["control"]["sim_dt"]
+        self.reset()
+
+    def reset(self) -> None:
+        self.alpha = self.tau = self.zeta = np.zeros(len(self.bound))
+
+    def step(self, action: np.ndarray, q: np.ndarray, qdot: np.ndarray) -> np.ndarray:
+        drive = action * self.kappa / self.tau_limit
+        alpha = np.tanh(drive) if self.stages["activation"] else drive
+        if self.stages["smoothing"]:
+            alpha = self.gamma * alpha + (1 - self.gamma) * self.alpha
+        self.alpha = alpha
+        tau = self.tau_limit * alpha
+        if self.stages["hill"]:
+            tau = tau * (1 - np.sign(alpha) * qdot / self.qdot_limit)
+        self.tau = np.clip(tau, -self.bound, self.bound)
+        if self.stages["fatigue"]:
+            self.zeta = (self.zeta + np.abs(self.tau) * self.dt) * self.beta
+        return self.tau
+
+
+class PDActuator:
+    """No fatigue: zeta stays 0."""
+
+    def __init__(self, spec: dict):
+        a = spec["actuator"]
+        self.kp, self.kd, self.scale = a["stiffness"], a["damping"], a["action_scale"]
+        self.q0, self.bound = np.array(spec["default_joint_pos"]), np.array(a["torque_bound"])
+        self.reset()
+
+    def reset(self) -> None:
+        self.tau = self.zeta = np.zeros(len(self.bound))
+
+    def step(self, action: np.ndarray, q: np.ndarray, qdot: np.ndarray) -> np.ndarray:
+        target = self.q0 + self.scale * action
+        self.tau = np.clip(self.kp * (target - q) - self.kd * qdot, -self.bound, self.bound)
+        return self.tau
+
+
+ACTUATORS = {"biomechanical": BiomechanicalActuator, "pd": PDActuator}
+
+
+def make_actuator(spec: dict):
+    return ACTUATORS[spec["actuator"]["type"]](spec)

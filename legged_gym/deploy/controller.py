@@ -1,0 +1,57 @@
+"""An exported policy with its observation and actuator: what runs on the robot side, one robot."""
+
+import json
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from legged_gym.deploy.actuators import make_actuator
+from legged_gym.deploy.observation import ActuatorState, ObservationBuilder, RobotState, check_format
+from legged_gym.utils.config import ConfigError
+
+
+def load_spec(export_dir: Path) -> dict:
+    path = Path(export_dir) / "deploy.json"
+    if not path.is_file():
+        raise ConfigError(f"{export_dir} has no deploy.json; export a policy with play.py first.")
+    spec = json.loads(path.read_text())
+    check_format(spec, path)
+    return spec
+
+
+class Controller:
+    """`act` once per policy step on the sensors' reading, `torques` every physics substep (sim_dt)."""
+
+    def __init__(self, export_dir: Path):
+        self.export_dir = Path(export_dir)
+        self.spec = load_spec(export_dir)
+        self.graph = torch.jit.load(str(self.export_dir / self.spec["policy"]["torchscript"]))
+        self.observation = ObservationBuilder(self.spec)
+        self.actuator = make_actuator(self.spec)
+        c = self.spec["control"]
+        self.sim_dt = c["sim_dt"]
+        self.substeps = max(int(round(1.0 / (c["policy_frequency"] * self.sim_dt))), 1)
+        self.action_clip = c["action_clip"]
+        self.reset()
+
+    def reset(self) -> None:
+        self.observation.reset()
+        self.actuator.reset()
+        self.action = np.zeros(len(self.spec["joint_names"]))
+        self.velocity_estimate = np.zeros(3)
+
+    def act(self, state: RobotState, cmd) -> np.ndarray:
+        """The policy's action for this reading; it is held for `substeps` physics substeps."""
+        own = ActuatorState(self.actuator.tau, self.actuator.zeta, self.action)
+        obs, history = self.observation(state, own, cmd)
+        with torch.no_grad():
+            hist_t = torch.tensor(history[None], dtype=torch.float32)
+            action = self.graph(torch.tensor(obs[None], dtype=torch.float32), hist_t)[0].numpy()
+            self.velocity_estimate = self.graph.estimate_velocity(hist_t)[0].numpy().astype(np.float64)
+        self.action = np.clip(action.astype(np.float64), -self.action_clip, self.action_clip)
+        return self.action
+
+    def torques(self, q: np.ndarray, qdot: np.ndarray) -> np.ndarray:
+        """One substep's motor torques [N m] for the held action."""
+        return self.actuator.step(self.action, q, qdot)
