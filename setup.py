@@ -20,5 +20,11 @@ setup(
         "imageio-ffmpeg",  # its MP4 encoder, a bundled ffmpeg binary
         "matplotlib",  # play.py --plot
     ],
-    extras_require={"test": ["pytest"]},
+    extras_require={
+        "test": ["pytest"],
+        # deploy_go2.py / go2_dds_sim.py: CycloneDDS's Python binding as a wheel with its C library inside;
+        # unitree-sdk2 itself goes in with --no-deps (README, "Deploy on a Go2"): it pins cyclonedds 0.10.2,
+        # a source package that needs a CycloneDDS C installation
+        "robot": ["cyclonedds==11.0.1"],
+    },
 )

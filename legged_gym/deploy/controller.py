@@ -33,7 +33,16 @@ class Controller:
         self.sim_dt = c["sim_dt"]
         self.substeps = max(int(round(1.0 / (c["policy_frequency"] * self.sim_dt))), 1)
         self.action_clip = c["action_clip"]
+        self._warm_up()
         self.reset()
+
+    def _warm_up(self) -> None:
+        """TorchScript optimizes a graph on its first calls (tens of ms): make them before the robot waits."""
+        inputs = self.spec["policy"]["inputs"]
+        with torch.no_grad():
+            for _ in range(3):
+                self.graph(torch.zeros(1, inputs["obs"]), torch.zeros(1, inputs["history"]))
+                self.graph.estimate_velocity(torch.zeros(1, inputs["history"]))
 
     def reset(self) -> None:
         self.observation.reset()

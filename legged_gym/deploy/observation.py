@@ -35,12 +35,17 @@ class ActuatorState:
     action: np.ndarray
 
 
-def projected_gravity(quat: np.ndarray) -> np.ndarray:
-    """The unit gravity direction (0, 0, -1) in the base frame."""
+def body_frame(quat: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """World vector v in the frame of orientation quat (w, x, y, z)."""
     inv, out = np.zeros(4), np.zeros(3)
     mujoco.mju_negQuat(inv, np.asarray(quat, dtype=np.float64))
-    mujoco.mju_rotVecQuat(out, np.array([0.0, 0.0, -1.0]), inv)
+    mujoco.mju_rotVecQuat(out, np.asarray(v, dtype=np.float64), inv)
     return out
+
+
+def projected_gravity(quat: np.ndarray) -> np.ndarray:
+    """The unit gravity direction (0, 0, -1) in the base frame."""
+    return body_frame(quat, np.array([0.0, 0.0, -1.0]))
 
 
 def source_values(state: RobotState, own: ActuatorState, cmd: np.ndarray, q_default: np.ndarray) -> dict:

@@ -30,14 +30,15 @@ class Summary:
                 "falls": self.falls, "tau_mean": tau.mean(), "tau_peak": tau.max(),
                 "zeta": np.stack(self.zeta).mean(), "est_err": np.stack(self.est_err).mean()}
 
-    def table(self) -> str:
+    def table(self, internals: bool = True) -> str:
+        """The summary; without `internals` (fatigue, estimator error), what an observer of the robot sees."""
         f = self.figures()
         rows = [f"{'':18}{'vx [m/s]':>10}{'vy [m/s]':>10}{'yaw [rad/s]':>12}",
                 f"{'commanded':18}" + "".join(f"{v:>10.3f}" for v in f["cmd"][:2]) + f"{f['cmd'][2]:>12.3f}",
                 f"{'achieved':18}" + "".join(f"{v:>10.3f}" for v in f["vel"][:2]) + f"{f['vel'][2]:>12.3f}",
                 f"{'tracking error':18}" + "".join(f"{v:>10.3f}" for v in f["err"][:2]) + f"{f['err'][2]:>12.3f}",
                 f"falls: {f['falls']} of {self.robots} robots in {self.seconds:.1f} s",
-                f"torque |tau|: mean {f['tau_mean']:.2f} N m, peak {f['tau_peak']:.2f} N m",
-                f"fatigue zeta: mean {f['zeta']:.3f}",
-                f"estimator error: {f['est_err']:.3f} m/s"]
+                f"torque |tau|: mean {f['tau_mean']:.2f} N m, peak {f['tau_peak']:.2f} N m"]
+        if internals:
+            rows += [f"fatigue zeta: mean {f['zeta']:.3f}", f"estimator error: {f['est_err']:.3f} m/s"]
         return "\n".join(rows)

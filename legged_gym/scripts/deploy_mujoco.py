@@ -15,13 +15,14 @@ Prints the same summary table as play.py.
 
 import argparse
 import sys
+from collections import deque
 from pathlib import Path
 
 import mujoco
 import numpy as np
 
 from legged_gym.deploy.controller import Controller
-from legged_gym.deploy.observation import RobotState, projected_gravity
+from legged_gym.deploy.observation import RobotState, body_frame, projected_gravity
 from legged_gym.evaluation.falls import FallDetector
 from legged_gym.evaluation.summary import Summary
 from legged_gym.utils.cli import parse_command
@@ -36,7 +37,9 @@ def read_sensors(model: mujoco.MjModel, data: mujoco.MjData, qadr, dadr) -> Robo
                       q=data.qpos[qadr].copy(), qdot=data.qvel[dadr].copy())
 
 
-def rollout(export_dir: Path, command, seconds: float) -> Summary:
+def rollout(export_dir: Path, command, seconds: float, latency_substeps: int = 0) -> Summary:
+    """`latency_substeps`: each torque reaches the motors this many physics substeps after the state it was
+    computed from (0: at once, as in training)."""
     controller = Controller(export_dir)
     spec = controller.spec
     model = mujoco.MjModel.from_xml_path(str(export_dir / spec["scene"]))
@@ -49,11 +52,13 @@ def rollout(export_dir: Path, command, seconds: float) -> Summary:
     f = spec["control"]["policy_frequency"]
     summary = Summary(robots=1, seconds=seconds)
     falls = FallDetector(1, controller.sim_dt * controller.substeps)
+    in_flight = deque([np.zeros(len(qadr))] * latency_substeps)
     for _ in range(int(round(seconds * f))):
         v = body_frame(data.qpos[3:7], data.qvel[0:3])
         controller.act(read_sensors(model, data, qadr, dadr), cmd)
         for _ in range(controller.substeps):
-            data.ctrl[:] = controller.torques(data.qpos[qadr], data.qvel[dadr])
+            in_flight.append(controller.torques(data.qpos[qadr], data.qvel[dadr]).copy())
+            data.ctrl[:] = in_flight.popleft()
             mujoco.mj_step(model, data)
         falls.update(np.array([data.qpos[2]]), np.array([projected_gravity(data.qpos[3:7])[2] > 0]))
         summary.falls = falls.count
@@ -61,13 +66,6 @@ def rollout(export_dir: Path, command, seconds: float) -> Summary:
         tau, zeta = controller.actuator.tau, controller.actuator.zeta
         summary.add(cmd[None], vel[None], tau[None], zeta[None], [np.linalg.norm(controller.velocity_estimate - v)])
     return summary
-
-
-def body_frame(quat: np.ndarray, v: np.ndarray) -> np.ndarray:
-    out, inv = np.zeros(3), np.zeros(4)
-    mujoco.mju_negQuat(inv, quat)
-    mujoco.mju_rotVecQuat(out, v, inv)
-    return out
 
 
 def main(argv=None) -> int:
@@ -78,6 +76,8 @@ def main(argv=None) -> int:
                         help="the policy shipped for TASK (default go2_sata) in resources/policies/")
     p.add_argument("--command", type=parse_command, default=[1.0, 0.0, 0.0], help="vx,vy,yaw (default 1,0,0)")
     p.add_argument("--seconds", type=float, default=10.0)
+    p.add_argument("--latency_substeps", type=int, default=0,
+                   help="delay each torque by this many physics substeps (a robot's sensing-to-motor latency)")
     args = p.parse_args(argv)
     try:
         export_dir = pretrained_policy_dir(args.pretrained) if args.pretrained else Path(args.policy)
@@ -85,7 +85,7 @@ def main(argv=None) -> int:
         print(f"error: {err}", file=sys.stderr)
         return 2
     try:
-        summary = rollout(export_dir, args.command, args.seconds)
+        summary = rollout(export_dir, args.command, args.seconds, args.latency_substeps)
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2

@@ -1,0 +1,155 @@
+"""A stand-in Go2 for rehearsing deploy_go2.py: the export's scene in MuJoCo behind `rt/lowstate` and
+`rt/lowcmd`, on the loopback interface only, the way Unitree's MuJoCo bridge stands in for the robot.
+
+Physics runs in real time at the scene's timestep, from its `start` keyframe.
+A thread publishes `rt/lowstate` at 500 Hz (IMU orientation, gyroscope and
+accelerometer, and per motor q, dq and the torque applied). Every physics step
+applies the newest `lowcmd` per motor, tau + kp (q_cmd - q) + kd (dq_cmd - dq),
+clipped to the motor's range; a `lowcmd` with a wrong CRC is dropped, as the
+robot drops it, and before the first one the motors are limp.
+
+Faults, to exercise deploy_go2's safety layer, `fault_at` seconds after the first lowcmd:
+`stale` stops publishing, `tilt` rolls the base 75 degrees, `joint` holds the
+FL calf 0.6 rad past its lower limit for 0.1 s.
+"""
+
+import threading
+import time
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from legged_gym.deploy.controller import load_spec
+from legged_gym.deploy.observation import body_frame, projected_gravity
+from legged_gym.deploy.unitree import lowcmd_crc, sdk_motor_index
+from legged_gym.evaluation.falls import FallDetector
+from legged_gym.evaluation.summary import Summary
+
+LOWSTATE_HZ = 500.0
+FAULTS = ("stale", "tilt", "joint")
+COMMANDED_S = 0.02
+
+
+class DDSStandIn:
+    def __init__(self, sdk, export_dir: Path, command, domain: int = 0, fault=None, fault_at: float = 2.0):
+        self.sdk, self.fault, self.fault_at = sdk, fault, fault_at
+        spec = load_spec(export_dir)
+        self.model = mujoco.MjModel.from_xml_path(str(Path(export_dir) / spec["scene"]))
+        self.data = mujoco.MjData(self.model)
+        mujoco.mj_resetDataKeyframe(self.model, self.data, self.model.key(spec["start"]["keyframe"]).id)
+        mujoco.mj_forward(self.model, self.data)
+        names = spec["joint_names"]
+        self.motors = sdk_motor_index(names)
+        self.qadr = np.array([self.model.joint(n).qposadr[0] for n in names])
+        self.dadr = np.array([self.model.joint(n).dofadr[0] for n in names])
+        actuator_of = {int(self.model.actuator_trnid[a, 0]): a for a in range(self.model.nu)}
+        self.actuators = np.array([actuator_of[self.model.joint(n).id] for n in names])
+        self.ctrl_range = self.model.actuator_ctrlrange[self.actuators]
+        self.tilted = False
+        self.acc_adr = self.model.sensor("imu_acc").adr[0]
+        self.command = np.asarray(command, dtype=np.float64)
+        self.tau = np.zeros(len(names))
+        self.lock = threading.Lock()
+        self.cmd, self.cmd_time, self.received, self.dropped, self.published = None, -1.0, 0, 0, 0
+        self.damping = 0  # lowcmd in damping mode (kd > 0, tau = 0 on every motor)
+        self.max_gap_s, self.last_published = 0.0, 0.0
+        self.first_cmd_time = None
+        self.stop = threading.Event()
+        sdk.channel.ChannelFactoryInitialize(domain, "lo")
+        self.pub = sdk.channel.ChannelPublisher("rt/lowstate", sdk.LowState_)
+        self.pub.Init()
+        self.sub = sdk.channel.ChannelSubscriber("rt/lowcmd", sdk.LowCmd_)
+        self.sub.Init(self._on_lowcmd, 10)
+        self.state_msg = sdk.new_lowstate()
+
+    def _on_lowcmd(self, msg) -> None:
+        if lowcmd_crc(msg) != msg.crc:
+            self.dropped += 1
+            return
+        with self.lock:
+            self.cmd, self.cmd_time = msg, time.monotonic()
+            self.first_cmd_time = self.cmd_time if self.first_cmd_time is None else self.first_cmd_time
+            self.received += 1
+            self.damping += all(msg.motor_cmd[i].kd > 0 and msg.motor_cmd[i].tau == 0 for i in self.motors)
+
+    def _motor_torques(self) -> np.ndarray:
+        with self.lock:
+            cmd = self.cmd
+        if cmd is None:
+            return np.zeros(len(self.motors))
+        m = [cmd.motor_cmd[i] for i in self.motors]
+        q, dq = self.data.qpos[self.qadr], self.data.qvel[self.dadr]
+        tau = np.array([c.tau + c.kp * (c.q - qi) + c.kd * (c.dq - dqi) for c, qi, dqi in zip(m, q, dq)])
+        return np.clip(tau, self.ctrl_range[:, 0], self.ctrl_range[:, 1])
+
+    def _publish_loop(self) -> None:
+        period, t0, k = 1.0 / LOWSTATE_HZ, time.monotonic(), 0
+        while not self.stop.is_set():
+            if not (self.fault == "stale" and self._fault_due()):
+                with self.lock:
+                    self._fill_lowstate(self.state_msg, k)
+                self.pub.Write(self.state_msg)
+                now = time.monotonic()
+                if self.published:
+                    self.max_gap_s = max(self.max_gap_s, now - self.last_published)
+                self.published, self.last_published = self.published + 1, now
+            k += 1
+            time.sleep(max(0.0, t0 + k * period - time.monotonic()))
+
+    def _fill_lowstate(self, msg, tick: int) -> None:
+        d = self.data
+        msg.tick = tick
+        msg.imu_state.quaternion = d.qpos[3:7].tolist()
+        msg.imu_state.gyroscope = d.qvel[3:6].tolist()
+        msg.imu_state.accelerometer = d.sensordata[self.acc_adr:self.acc_adr + 3].tolist()
+        for j, i in enumerate(self.motors):
+            s = msg.motor_state[i]
+            s.q, s.dq, s.tau_est = float(d.qpos[self.qadr[j]]), float(d.qvel[self.dadr[j]]), float(self.tau[j])
+
+    def _fault_due(self, within_s: float = float("inf")) -> bool:
+        """Whether the fault's time has come (and not passed by within_s); its clock starts at the first lowcmd."""
+        if self.first_cmd_time is None:
+            return False
+        return 0.0 <= time.monotonic() - self.first_cmd_time - self.fault_at < within_s
+
+    def _inject(self) -> None:
+        if self.fault == "tilt" and self._fault_due() and not self.tilted:
+            self.tilted = True
+            roll = np.radians(75.0)
+            self.data.qpos[3:7] = [np.cos(roll / 2), np.sin(roll / 2), 0.0, 0.0]
+            self.data.qpos[2] += 0.1
+        if self.fault == "joint" and self._fault_due(within_s=0.1):
+            calf = self.model.joint("FL_calf_joint")
+            self.data.qpos[calf.qposadr[0]] = calf.range[0] - 0.6
+
+    def run(self, seconds: float) -> Summary:
+        """Real-time physics for `seconds` (or until `stop`); the summary of what the robot did while it was
+        commanded (its newest lowcmd younger than COMMANDED_S)."""
+        dt = self.model.opt.timestep
+        summary, falls = Summary(robots=1), FallDetector(1, dt)
+        publisher = threading.Thread(target=self._publish_loop, daemon=True)
+        publisher.start()
+        t0, k = time.monotonic(), 0
+        while not self.stop.is_set() and time.monotonic() - t0 < seconds:
+            tau = self._motor_torques()
+            with self.lock:
+                self._inject()
+                self.tau = tau
+                self.data.ctrl[self.actuators] = tau
+                mujoco.mj_step(self.model, self.data)
+            if time.monotonic() - self.cmd_time < COMMANDED_S:
+                self._record(summary, falls, tau)
+            k += 1
+            time.sleep(max(0.0, t0 + k * dt - time.monotonic()))
+        self.stop.set()
+        publisher.join(timeout=1.0)
+        summary.falls, summary.seconds = falls.count, len(summary.cmd) * dt
+        return summary
+
+    def _record(self, summary: Summary, falls: FallDetector, tau: np.ndarray) -> None:
+        d = self.data
+        v = body_frame(d.qpos[3:7], d.qvel[0:3])
+        falls.update(np.array([d.qpos[2]]), np.array([projected_gravity(d.qpos[3:7])[2] > 0]))
+        summary.add(self.command[None], np.array([[v[0], v[1], d.qvel[5]]]), tau[None], np.zeros((1, 12)), [0.0])
+

@@ -1,0 +1,88 @@
+"""deploy_go2's real-time loop: the exported policy on a Go2, one tick per physics substep (sim_dt), through the
+safety layer.
+
+Each tick reads the newest `lowstate`, lets the safety layer check it, runs the
+policy every `substeps` ticks and the actuator every tick, and sends the capped
+torques. A policy trained from a standing start (go2_position) first stands the
+robot up from whatever pose it finds, with its own PD law, over `STAND_UP_S`.
+"""
+
+import threading
+import time
+from dataclasses import dataclass, field
+from typing import Optional
+
+import numpy as np
+
+from legged_gym.deploy.controller import Controller
+from legged_gym.deploy.safety import LoopTiming, SafetyLayer
+from legged_gym.deploy.unitree import Go2Link, state_from_lowstate
+
+STAND_UP_S = 2.0
+# the DDS callback thread waits for the GIL at most this long (Python's default, 5 ms, is a whole tick)
+REALTIME_SWITCH_S = 0.0005
+DAMPING_BEFORE_EXIT_S = 1.0  # after Ctrl-C, damping mode for this long before the program stops sending
+
+
+@dataclass
+class LoopResult:
+    timing: LoopTiming
+    reason: Optional[str] = None  # what latched damping mode; None: it never engaged
+    at: Optional[float] = None  # [s] since the start
+    velocity_estimates: list = field(default_factory=list)  # the estimator's base velocity each policy step
+
+    def report(self) -> str:
+        lines = [self.timing.summary()]
+        if self.reason:
+            lines.append(f"safety: damping mode at {self.at:.2f} s: {self.reason}")
+        else:
+            lines.append("safety: no trigger; torque mode throughout")
+        if self.velocity_estimates:
+            v = np.mean(self.velocity_estimates[len(self.velocity_estimates) // 2:], axis=0)
+            lines.append(f"estimated base velocity, second half: vx {v[0]:.3f} vy {v[1]:.3f} m/s")
+        return "\n".join(lines)
+
+
+def stand_up_action(controller: Controller, q_start: np.ndarray, t: float) -> np.ndarray:
+    """The PD action whose target moves from q_start to the default pose over STAND_UP_S."""
+    q_default = np.asarray(controller.spec["default_joint_pos"])
+    target = q_start + (q_default - q_start) * min(t / STAND_UP_S, 1.0)
+    return (target - q_default) / controller.spec["actuator"]["action_scale"]
+
+
+def run(controller: Controller, link: Go2Link, safety: SafetyLayer, command, seconds: float,
+        stop: threading.Event) -> LoopResult:
+    """Torque mode until `seconds` pass, then damping mode until they do; Ctrl-C (`stop`) ends it after
+    DAMPING_BEFORE_EXIT_S of damping."""
+    dt = controller.sim_dt
+    result = LoopResult(LoopTiming(dt))
+    reading = link.wait_for_state(2.0)
+    q_start = state_from_lowstate(reading.msg, link.motors).q
+    stands_up = controller.spec["start"]["pose"] == "standing" and controller.spec["actuator"]["type"] == "pd"
+    policy_from = STAND_UP_S if stands_up else 0.0
+    zeros = np.zeros(len(q_start))
+    t0, policy_ticks, stopped_at = time.monotonic(), 0, None
+    while (now := time.monotonic()) - t0 < seconds:
+        t = now - t0
+        if stop.is_set():
+            stopped_at = t if stopped_at is None else stopped_at
+            safety.trip("Ctrl-C", t)
+            if t - stopped_at > DAMPING_BEFORE_EXIT_S:
+                break
+        reading = link.latest()
+        state = state_from_lowstate(reading.msg, link.motors)
+        if safety.check(state, now - reading.received, t):
+            link.send(zeros, kd=safety.cfg.damping)
+        else:
+            if t < policy_from:
+                controller.action = stand_up_action(controller, q_start, t)
+            else:
+                if policy_ticks % controller.substeps == 0:
+                    controller.act(state, command)
+                    result.velocity_estimates.append(controller.velocity_estimate.copy())
+                policy_ticks += 1
+            link.send(safety.cap(controller.torques(state.q, state.qdot), t))
+        result.timing.record(now, time.monotonic())
+        time.sleep(max(0.0, t0 + len(result.timing.starts) * dt - time.monotonic()))
+    result.reason, result.at = safety.tripped, safety.tripped_at
+    return result

@@ -1,0 +1,167 @@
+"""The Unitree Go2 over unitree_sdk2 (CycloneDDS): `rt/lowstate` in, `rt/lowcmd` out.
+
+The SDK orders the 12 motors leg by leg FR, FL, RR, RL (hip, thigh, calf each);
+the policy orders its joints as deploy.json's `joint_names` (FL, FR, RL, RR).
+Low-level torque mode: every motor in servo mode with kp = kd = 0 and the
+torque in `tau`; damping mode: kp = 0, kd > 0, tau = 0. The robot ignores a
+`lowcmd` whose CRC is wrong.
+"""
+
+import struct
+import sys
+import threading
+import time
+import types
+from dataclasses import dataclass
+
+import numpy as np
+
+from legged_gym.deploy.observation import RobotState
+from legged_gym.utils.config import ConfigError
+
+SDK_LEGS = ("FR", "FL", "RR", "RL")
+SDK_PARTS = ("hip", "thigh", "calf")
+NUM_MOTORS = 20  # the message's motor slots; the Go2 uses the first 12
+SERVO_MODE = 0x01
+LOW_LEVEL_FLAG = 0xFF
+HEAD = (0xFE, 0xEF)
+INSTALL_HINT = ('pip install -e ".[robot]" && pip install --no-deps unitree-sdk2==1.0.1 '
+                '(README, "Deploy on a Go2")')
+
+
+def import_sdk() -> types.SimpleNamespace:
+    """unitree_sdk2py's channels and Go2 messages, or a ConfigError that names the install."""
+    # unitree-sdk2 1.0.1, the PyPI release, imports a `b2` subpackage that its wheel lacks
+    sys.modules.setdefault("unitree_sdk2py.b2", types.ModuleType("unitree_sdk2py.b2"))
+    try:
+        from unitree_sdk2py.core import channel
+        from unitree_sdk2py.idl import default
+        from unitree_sdk2py.idl.unitree_go.msg.dds_ import LowCmd_, LowState_
+    except ImportError as err:
+        raise ConfigError(f"unitree_sdk2py is not importable ({err}). Install it: {INSTALL_HINT}") from None
+    return types.SimpleNamespace(channel=channel, LowCmd_=LowCmd_, LowState_=LowState_,
+                                 new_lowcmd=default.unitree_go_msg_dds__LowCmd_,
+                                 new_lowstate=default.unitree_go_msg_dds__LowState_)
+
+
+def sdk_motor_index(joint_names) -> np.ndarray:
+    """For each policy joint (e.g. "FL_thigh_joint"), its motor index in the SDK's order."""
+    def index(name):
+        leg, part = name.split("_")[:2]
+        return SDK_LEGS.index(leg) * len(SDK_PARTS) + SDK_PARTS.index(part)
+    return np.array([index(n) for n in joint_names])
+
+
+def state_from_lowstate(msg, motors: np.ndarray) -> RobotState:
+    imu = msg.imu_state
+    return RobotState(quat=np.array(imu.quaternion, dtype=np.float64), gyro=np.array(imu.gyroscope, dtype=np.float64),
+                      acc=np.array(imu.accelerometer, dtype=np.float64),
+                      q=np.array([msg.motor_state[i].q for i in motors], dtype=np.float64),
+                      qdot=np.array([msg.motor_state[i].dq for i in motors], dtype=np.float64))
+
+
+# ----- the CRC the robot checks: CRC-32/MPEG-2 over the message's packed 32-bit words ----------
+_LOWCMD_LAYOUT = "<4B4IH2x" + "B3x5f3I" * NUM_MOTORS + "4B" + "55Bx2I"  # 812 bytes, crc last
+
+
+def _crc_table() -> list[int]:
+    table = []
+    for byte in range(256):
+        crc = byte << 24
+        for _ in range(8):
+            crc = ((crc << 1) ^ 0x04C11DB7) if crc & 0x80000000 else crc << 1
+        table.append(crc & 0xFFFFFFFF)
+    return table
+
+
+_CRC_TABLE = _crc_table()
+
+
+def crc32_words(words) -> int:
+    """CRC-32/MPEG-2 (poly 0x04C11DB7, init 0xFFFFFFFF, no reflection) of 32-bit words, most significant bit
+    first: Unitree's `crc32_core`."""
+    crc = 0xFFFFFFFF
+    for byte in struct.pack(f">{len(words)}I", *words):
+        crc = ((crc << 8) & 0xFFFFFFFF) ^ _CRC_TABLE[(crc >> 24) ^ byte]
+    return crc
+
+
+def lowcmd_crc(cmd) -> int:
+    """The CRC of a LowCmd_ as the robot computes it: over its packed little-endian words, the crc word excluded."""
+    fields = [*cmd.head, cmd.level_flag, cmd.frame_reserve, *cmd.sn, *cmd.version, cmd.bandwidth]
+    for m in cmd.motor_cmd:
+        fields += [m.mode, m.q, m.dq, m.tau, m.kp, m.kd, *m.reserve]
+    fields += [cmd.bms_cmd.off, *cmd.bms_cmd.reserve, *cmd.wireless_remote, *cmd.led, *cmd.fan, cmd.gpio,
+               cmd.reserve, cmd.crc]
+    packed = struct.pack(_LOWCMD_LAYOUT, *fields)
+    return crc32_words(struct.unpack(f"<{len(packed) // 4}I", packed)[:-1])
+
+
+@dataclass
+class Reading:
+    msg: object
+    received: float  # time.monotonic() at arrival
+
+
+class Go2Link:
+    """Subscribes `rt/lowstate` (the newest reading and its arrival time) and publishes `rt/lowcmd`."""
+
+    def __init__(self, sdk, joint_names, interface: str, domain: int = 0, publish: bool = True):
+        self.sdk = sdk
+        self.motors = sdk_motor_index(joint_names)
+        sdk.channel.ChannelFactoryInitialize(domain, interface)
+        self._lock = threading.Lock()
+        self._reading = None
+        self.received, self.max_gap_s = 0, 0.0
+        self._sub = sdk.channel.ChannelSubscriber("rt/lowstate", sdk.LowState_)
+        self._sub.Init(self._on_lowstate, 10)
+        self._pub = None
+        if publish:
+            self._pub = sdk.channel.ChannelPublisher("rt/lowcmd", sdk.LowCmd_)
+            self._pub.Init()
+        self._cmd = sdk.new_lowcmd()
+        self._cmd.head = list(HEAD)
+        self._cmd.level_flag = LOW_LEVEL_FLAG
+
+    def _on_lowstate(self, msg) -> None:
+        now = time.monotonic()
+        with self._lock:
+            if self._reading is not None:
+                self.max_gap_s = max(self.max_gap_s, now - self._reading.received)
+            self._reading = Reading(msg, now)
+            self.received += 1
+
+    def latest(self):
+        with self._lock:
+            return self._reading
+
+    def wait_for_state(self, timeout_s: float) -> Reading:
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline:
+            if (reading := self.latest()) is not None:
+                return reading
+            time.sleep(0.01)
+        raise ConfigError(f"no rt/lowstate arrived in {timeout_s:.0f} s: is the robot (or go2_dds_sim.py) on "
+                          "this network interface and DDS domain?")
+
+    def send(self, tau: np.ndarray, kd: float = 0.0) -> None:
+        """Torque mode (kd = 0) or damping mode (tau = 0, kd > 0) on the policy's joints."""
+        if self._pub is None:
+            return
+        for j, i in enumerate(self.motors):
+            m = self._cmd.motor_cmd[i]
+            m.mode, m.q, m.dq, m.kp, m.kd, m.tau = SERVO_MODE, 0.0, 0.0, 0.0, float(kd), float(tau[j])
+        self._cmd.crc = lowcmd_crc(self._cmd)
+        self._pub.Write(self._cmd)
+
+
+def release_sport_mode(sdk) -> None:
+    """Switch off Unitree's sport-mode service, which otherwise sends its own lowcmd (firmware of the SDK 1.0 era)."""
+    from unitree_sdk2py.go2.robot_state.robot_state_client import RobotStateClient
+    client = RobotStateClient()
+    client.SetTimeout(3.0)
+    client.Init()
+    code = client.ServiceSwitch("sport_mode", False)
+    if code != 0:
+        raise ConfigError(f"releasing sport mode failed (code {code}): switch the sport_mode service off another "
+                          "way (Unitree's app), then run without --release_sport_mode.")

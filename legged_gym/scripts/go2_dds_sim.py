@@ -1,0 +1,55 @@
+"""A stand-in Go2 on the loopback interface: the export's scene in MuJoCo behind rt/lowstate and rt/lowcmd.
+
+    python legged_gym/scripts/go2_dds_sim.py --pretrained go2_sata --seconds 12 --command 1,0,0 &
+    python legged_gym/scripts/deploy_go2.py --pretrained go2_sata --net lo --seconds 10 --command 1,0,0
+
+Runs in real time until --seconds pass or Ctrl-C, then prints what the robot
+did in play.py's table (`--command` is only the reference for its tracking
+rows). `--fault stale|tilt|joint --fault_at S` exercises deploy_go2's safety
+layer (legged_gym/deploy/dds_sim.py says what each does).
+"""
+
+import argparse
+import signal
+import sys
+from pathlib import Path
+
+from legged_gym.deploy.dds_sim import FAULTS, DDSStandIn
+from legged_gym.deploy.robot_loop import REALTIME_SWITCH_S
+from legged_gym.deploy.unitree import import_sdk
+from legged_gym.utils.cli import parse_command
+from legged_gym.utils.config import ConfigError
+from legged_gym.utils.runs import pretrained_policy_dir
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    source = p.add_mutually_exclusive_group(required=True)
+    source.add_argument("--policy", help="an exported policy folder: its scene.xml and start keyframe")
+    source.add_argument("--pretrained", metavar="TASK", help="the policy shipped for TASK in resources/policies/")
+    p.add_argument("--domain", type=int, default=0, help="DDS domain id (default 0)")
+    p.add_argument("--seconds", type=float, default=60.0)
+    p.add_argument("--command", type=parse_command, default=[0.0, 0.0, 0.0],
+                   help="the command deploy_go2 was given, for the tracking rows of the summary")
+    p.add_argument("--fault", choices=FAULTS)
+    p.add_argument("--fault_at", type=float, default=2.0, help="[s] after the first lowcmd, when the fault starts")
+    args = p.parse_args(argv)
+    sys.setswitchinterval(REALTIME_SWITCH_S)
+    try:
+        export_dir = pretrained_policy_dir(args.pretrained) if args.pretrained else Path(args.policy)
+        sim = DDSStandIn(import_sdk(), export_dir, args.command, args.domain, args.fault, args.fault_at)
+    except ConfigError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda *_: sim.stop.set())
+    print(f"go2_dds_sim: {export_dir} on lo, domain {args.domain}", flush=True)
+    summary = sim.run(args.seconds)
+    print(summary.table(internals=False))
+    print(f"lowcmd: {sim.received} received ({sim.damping} in damping mode), {sim.dropped} dropped for a bad CRC; "
+          f"lowstate: {sim.published} published, longest gap {sim.max_gap_s * 1e3:.1f} ms", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

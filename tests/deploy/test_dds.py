@@ -1,0 +1,101 @@
+"""The loopback rehearsal: deploy_go2.py against go2_dds_sim.py, two processes over DDS, as a robot owner runs
+them; and the wire details (the SDK's motor order, the CRC the robot checks)."""
+
+import ctypes
+import signal
+import subprocess
+import sys
+import time
+import types
+
+import numpy as np
+import pytest
+
+from legged_gym.deploy.rehearsal import SCRIPTS, SIM_LEAD_S, rehearse
+from legged_gym.deploy.unitree import import_sdk, lowcmd_crc, sdk_motor_index
+from legged_gym.scripts.deploy_mujoco import rollout
+from legged_gym.utils.config import ConfigError
+from legged_gym.utils.runs import pretrained_policy_dir
+
+POLICY = pretrained_policy_dir("go2_sata")
+
+
+@pytest.fixture(scope="module")
+def sdk():
+    try:
+        return import_sdk()
+    except ConfigError as err:
+        pytest.skip(str(err).split(". Install")[0])
+
+
+@pytest.fixture(scope="module")
+def dds(sdk):
+    probe = subprocess.run([sys.executable, "-c", "from legged_gym.deploy.unitree import import_sdk; "
+                            "import_sdk().channel.ChannelFactoryInitialize(0, 'lo')"],
+                           capture_output=True, text=True, timeout=60)
+    if probe.returncode != 0:
+        pytest.skip(f"DDS cannot start on lo: {(probe.stderr.strip().splitlines() or ['?'])[-1]}")
+
+
+def test_dds_sdk_motor_order_is_fr_fl_rr_rl():
+    names = ["FL_hip_joint", "FL_thigh_joint", "FL_calf_joint", "FR_hip_joint", "RL_calf_joint", "RR_thigh_joint"]
+    assert sdk_motor_index(names).tolist() == [3, 4, 5, 0, 11, 7]
+
+
+def test_dds_lowcmd_crc_equals_the_sdks_own(sdk, monkeypatch):
+    # the PyPI wheel lacks the SDK's native CRC library; its pure-Python CRC (used off Linux) is the reference
+    monkeypatch.setattr(ctypes, "CDLL", lambda *a, **k: types.SimpleNamespace(crc32_core=types.SimpleNamespace()))
+    from unitree_sdk2py.utils.crc import CRC
+    reference = CRC()
+    monkeypatch.setattr(reference, "platform", "Windows")
+    cmd = sdk.new_lowcmd()
+    cmd.head, cmd.level_flag = [0xFE, 0xEF], 0xFF
+    rng = np.random.default_rng(0)
+    for i, m in enumerate(cmd.motor_cmd[:12]):
+        m.mode, m.tau, m.kd, m.q = 1, float(rng.normal() * 10), 0.5 * (i % 2), float(rng.normal())
+    assert lowcmd_crc(cmd) == reference.Crc(cmd)
+    cmd.motor_cmd[3].tau += 1.0
+    assert lowcmd_crc(cmd) == reference.Crc(cmd)
+
+
+def test_dds_rehearsal_walks_and_agrees_with_deploy_mujoco(dds):
+    run = rehearse(POLICY, [1.0, 0.0, 0.0], 6.0)
+    assert run.deploy_rc == 0, run.deploy_out
+    assert "no trigger" in run.deploy_out and "loop timing: 1200 ticks at 200 Hz" in run.deploy_out
+    assert "0 dropped for a bad CRC" in run.sim_out and "(0 in damping mode)" in run.sim_out
+    vx, tau = run.figure("achieved")[0], run.figure("torque |tau|")[0]
+    # the stand-in's torques land one physics substep late on average, as deploy_mujoco models with latency 1
+    lockstep = rollout(POLICY, [1.0, 0.0, 0.0], 6.0, latency_substeps=1).figures()
+    assert vx == pytest.approx(lockstep["vel"][0], rel=0.2)
+    assert tau == pytest.approx(lockstep["tau_mean"], rel=0.2)
+
+
+@pytest.mark.parametrize("fault, reason", [("stale", "stale lowstate"), ("tilt", "base tilted"),
+                                           ("joint", "joint FL_calf_joint")])
+def test_dds_fault_puts_the_robot_in_damping_mode(dds, fault, reason):
+    run = rehearse(POLICY, [0.0, 0.0, 0.0], 4.0, fault=fault, fault_at=2.0)
+    assert run.deploy_rc == 3, run.deploy_out
+    assert f"damping mode at 2." in run.deploy_out and reason in run.deploy_out, run.deploy_out
+    if fault != "stale":  # a stale robot still gets damping commands, but they no longer show in a lowstate
+        damping = int(run.sim_out.split(" in damping mode")[0].rsplit("(", 1)[1])
+        assert damping > 100, run.sim_out
+
+
+def test_dds_ctrl_c_damps_then_exits_with_timing(dds):
+    sim = subprocess.Popen([sys.executable, str(SCRIPTS / "go2_dds_sim.py"), "--policy", str(POLICY), "--seconds", "60"],
+                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        time.sleep(SIM_LEAD_S)
+        deploy = subprocess.Popen([sys.executable, str(SCRIPTS / "deploy_go2.py"), "--policy", str(POLICY),
+                                   "--net", "lo", "--seconds", "60"], stdout=subprocess.PIPE,
+                                  stderr=subprocess.STDOUT, text=True)
+        deadline = time.monotonic() + 60
+        first = deploy.stdout.readline()  # printed once the controller and DDS are up
+        assert "go2_sata at 200 Hz on lo" in first and time.monotonic() < deadline
+        time.sleep(2.0)
+        deploy.send_signal(signal.SIGINT)
+        out = deploy.communicate(timeout=30)[0]
+    finally:
+        sim.kill()
+    assert deploy.returncode == 0, out
+    assert "safety: damping mode at" in out and "Ctrl-C" in out and "loop timing:" in out
