@@ -9,6 +9,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from legged_gym import LEGGED_GYM_ROOT_DIR
+from legged_gym.deploy.sim2sim import rollout
 
 SCRIPTS = Path(LEGGED_GYM_ROOT_DIR) / "legged_gym" / "scripts"
 SIM_LEAD_S = 1.5  # the stand-in starts first; Ctrl-C ends it once deploy_go2 has exited
@@ -24,6 +25,10 @@ class Rehearsal:
         """The numbers of one row of the stand-in's table ("achieved", "torque |tau|", ...)."""
         line = next(ln for ln in self.sim_out.splitlines() if ln.startswith(row))
         return [float(x) for x in re.findall(r"-?\d+\.\d+", line)]
+
+    @property
+    def falls(self) -> int:
+        return int(re.search(r"falls: (\d+) of", self.sim_out).group(1))
 
 
 def rehearse(export_dir: Path, command, seconds: float, fault=None, fault_at: float = 2.0, domain: int = 0,
@@ -44,3 +49,27 @@ def rehearse(export_dir: Path, command, seconds: float, fault=None, fault_at: fl
     finally:
         sim.kill()
     return Rehearsal(sim_out, deploy.stdout + deploy.stderr, deploy.returncode)
+
+
+TRACKING_COMMANDS = ([0.5, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0])
+
+
+def tracking_rows(export_dir: Path, seconds: float, commands=TRACKING_COMMANDS) -> list[str]:
+    """One markdown row per command: the rehearsal, and deploy_mujoco in lockstep and with one substep of
+    latency; the tracked component (vx, or yaw for a turn) and mean |tau|."""
+    rows = []
+    for command in commands:
+        axis = 2 if command[2] else 0
+        run = rehearse(export_dir, command, seconds)
+        trip = next((ln.split(": ", 1)[1] for ln in run.deploy_out.splitlines() if ln.startswith("safety:")), "?")
+        cells = [f"{run.figure('achieved')[axis]:.3f}", f"{run.figure('torque |tau|')[0]:.2f}"]
+        for latency in (0, 1):
+            f = rollout(export_dir, command, seconds, latency_substeps=latency).figures()
+            cells += [f"{f['vel'][axis]:.3f}", f"{f['tau_mean']:.2f}"]
+        rows.append(f"| {Path(export_dir).name} | {command} | " + " | ".join(cells) + f" | {run.falls} | {trip} |")
+    return rows
+
+
+TABLE_HEADER = ("| policy | command vx,vy,yaw | rehearsal: achieved | rehearsal: |tau| N m | lockstep: achieved | "
+                "lockstep: |tau| | latency 1: achieved | latency 1: |tau| | falls | safety |\n"
+                "|---|---|---|---|---|---|---|---|---|---|")

@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 
 from legged_gym.deploy.rehearsal import SCRIPTS, SIM_LEAD_S, rehearse
+from legged_gym.deploy.sim2sim import rollout
 from legged_gym.deploy.unitree import import_sdk, lowcmd_crc, sdk_motor_index
-from legged_gym.scripts.deploy_mujoco import rollout
 from legged_gym.utils.config import ConfigError
 from legged_gym.utils.runs import pretrained_policy_dir
 

@@ -9,6 +9,7 @@ import pytest
 import torch
 from onnx.reference import ReferenceEvaluator
 
+from legged_gym.deploy import sim2sim
 from legged_gym.evaluation import policies
 from legged_gym.evaluation.summary import Summary
 from legged_gym.scripts import deploy_mujoco, play
@@ -62,7 +63,7 @@ def test_deploy_loop_agrees_with_play(log_root):
     summary = Summary(robots=1, seconds=3.0)
     args.seconds = 3.0
     play.run(env, policy, args, summary, {})
-    deployed = deploy_mujoco.rollout(export_dir, [1.0, 0.0, 0.0], 3.0)
+    deployed = sim2sim.rollout(export_dir, [1.0, 0.0, 0.0], 3.0)
     # a two-iteration policy barely moves: loose agreement on velocity, torque and fatigue
     assert abs(summary.figures()["vel"][0] - deployed.figures()["vel"][0]) < 0.15
     assert summary.figures()["tau_mean"] == pytest.approx(deployed.figures()["tau_mean"], rel=0.5)

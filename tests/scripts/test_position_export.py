@@ -6,9 +6,10 @@ import numpy as np
 import pytest
 import torch
 
+from legged_gym.deploy import sim2sim
 from legged_gym.evaluation import policies
 from legged_gym.evaluation.summary import Summary
-from legged_gym.scripts import deploy_mujoco, play
+from legged_gym.scripts import play
 
 
 def args_for(root, *extra):
@@ -40,7 +41,7 @@ def test_deploy_loop_agrees_with_play_on_a_standing_pd_robot(position_log_root):
     args.seconds = 3.0
     summary = Summary(robots=1, seconds=3.0)
     play.run(env, policy, args, summary, {})
-    deployed = deploy_mujoco.rollout(export_dir, [0.5, 0.0, 0.0], 3.0)
+    deployed = sim2sim.rollout(export_dir, [0.5, 0.0, 0.0], 3.0)
     played, loop = summary.figures(), deployed.figures()
     assert loop["zeta"] == 0.0 and played["tau_mean"] > 1.0  # PD holds the standing robot up
     assert abs(played["vel"][0] - loop["vel"][0]) < 0.15

@@ -2,6 +2,7 @@
 
 import pytest
 
+from legged_gym.deploy import sim2sim
 from legged_gym.evaluation import policies
 from legged_gym.evaluation.falls import STAND_HEIGHT
 from legged_gym.evaluation.summary import Summary
@@ -66,7 +67,7 @@ def test_pretrained_for_a_task_without_one_is_a_clear_error(capsys):
 
 def test_deploy_loop_agrees_with_play_on_the_nominal_robot():
     _, played = play_shipped(1, policies.NOMINAL)
-    deployed = deploy_mujoco.rollout(PRETRAINED_ROOT / "go2_sata", [1.0, 0.0, 0.0], played.seconds)
+    deployed = sim2sim.rollout(PRETRAINED_ROOT / "go2_sata", [1.0, 0.0, 0.0], played.seconds)
     a, b = played.figures(), deployed.figures()
     assert abs(a["vel"][0] - b["vel"][0]) <= 0.1 * abs(a["vel"][0])
     assert abs(a["tau_mean"] - b["tau_mean"]) <= 0.1 * a["tau_mean"]

@@ -1,0 +1,55 @@
+"""The exported policy in plain MuJoCo, in lockstep with the physics: deploy_mujoco.py's rollout.
+
+The robot starts from the scene's `start` keyframe; the sensors are the
+scene's IMU (orientation, gyroscope, accelerometer) and joint encoders.
+"""
+
+from collections import deque
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from legged_gym.deploy.controller import Controller
+from legged_gym.deploy.observation import RobotState, body_frame, projected_gravity
+from legged_gym.evaluation.falls import FallDetector
+from legged_gym.evaluation.summary import Summary
+
+
+def read_sensors(model: mujoco.MjModel, data: mujoco.MjData, qadr, dadr) -> RobotState:
+    """What the real robot's IMU and encoders report. Orientation and gyroscope are read off the free joint, as
+    the training env reads them (the IMU site is aligned with the base); MuJoCo's sensors would lag one substep."""
+    adr = model.sensor("imu_acc").adr[0]
+    return RobotState(quat=data.qpos[3:7].copy(), gyro=data.qvel[3:6].copy(), acc=data.sensordata[adr:adr + 3].copy(),
+                      q=data.qpos[qadr].copy(), qdot=data.qvel[dadr].copy())
+
+
+def rollout(export_dir: Path, command, seconds: float, latency_substeps: int = 0) -> Summary:
+    """`latency_substeps`: each torque reaches the motors this many physics substeps after the state it was
+    computed from (0: at once, as in training)."""
+    controller = Controller(export_dir)
+    spec = controller.spec
+    model = mujoco.MjModel.from_xml_path(str(export_dir / spec["scene"]))
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, model.key(spec["start"]["keyframe"]).id)
+    mujoco.mj_forward(model, data)
+    qadr = [model.joint(n).qposadr[0] for n in spec["joint_names"]]
+    dadr = [model.joint(n).dofadr[0] for n in spec["joint_names"]]
+    cmd = np.asarray(command, dtype=np.float64)
+    f = spec["control"]["policy_frequency"]
+    summary = Summary(robots=1, seconds=seconds)
+    falls = FallDetector(1, controller.sim_dt * controller.substeps)
+    in_flight = deque([np.zeros(len(qadr))] * latency_substeps)
+    for _ in range(int(round(seconds * f))):
+        v = body_frame(data.qpos[3:7], data.qvel[0:3])
+        controller.act(read_sensors(model, data, qadr, dadr), cmd)
+        for _ in range(controller.substeps):
+            in_flight.append(controller.torques(data.qpos[qadr], data.qvel[dadr]).copy())
+            data.ctrl[:] = in_flight.popleft()
+            mujoco.mj_step(model, data)
+        falls.update(np.array([data.qpos[2]]), np.array([projected_gravity(data.qpos[3:7])[2] > 0]))
+        summary.falls = falls.count
+        vel = np.array([v[0], v[1], data.qvel[5]])
+        tau, zeta = controller.actuator.tau, controller.actuator.zeta
+        summary.add(cmd[None], vel[None], tau[None], zeta[None], [np.linalg.norm(controller.velocity_estimate - v)])
+    return summary

@@ -1,0 +1,42 @@
+"""The loopback rehearsal of a real-robot deployment, as a tracking table for the README.
+
+    python legged_gym/scripts/rehearse_go2.py --pretrained go2_sata go2_sata_fast [--seconds 10]
+
+For each policy and each command (vx 0.5, vx 1.0, yaw 1.0) it starts
+go2_dds_sim.py (the nominal robot: Unitree's masses, no randomization) and
+deploy_go2.py on the loopback interface, and prints the achieved velocity of
+the commanded component (after the first 2 s) and the mean |tau| the robot
+received, beside deploy_mujoco.py's figures in lockstep and with one physics
+substep of latency. Needs both cores: run nothing else meanwhile.
+"""
+
+import argparse
+import sys
+from pathlib import Path
+
+from legged_gym.deploy.rehearsal import TABLE_HEADER, tracking_rows
+from legged_gym.utils.config import ConfigError
+from legged_gym.utils.runs import pretrained_policy_dir
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    source = p.add_mutually_exclusive_group(required=True)
+    source.add_argument("--policy", nargs="+", help="exported policy folders")
+    source.add_argument("--pretrained", metavar="TASK", nargs="+", help="policies shipped in resources/policies/")
+    p.add_argument("--seconds", type=float, default=10.0)
+    args = p.parse_args(argv)
+    try:
+        dirs = [pretrained_policy_dir(t) for t in args.pretrained] if args.pretrained else map(Path, args.policy)
+        print(TABLE_HEADER, flush=True)
+        for export_dir in dirs:
+            for row in tracking_rows(export_dir, args.seconds):
+                print(row, flush=True)
+    except ConfigError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
