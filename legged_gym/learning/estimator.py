@@ -4,12 +4,16 @@
 calls it on rollouts collected at deployment conditions after training.
 """
 
+from typing import Callable, Optional
+
 import torch
 
 
 def regress(actor, optimizer, history: torch.Tensor, target: torch.Tensor, epochs: int, mini_batches: int,
-            mixed_precision: bool = False, max_grad_norm: float = 1.0) -> float:
-    """Fit `actor.estimator` to the simulator's velocity by MSE; the mean loss over the steps."""
+            mixed_precision: bool = False, max_grad_norm: float = 1.0,
+            reduce_gradients: Optional[Callable] = None) -> float:
+    """Fit `actor.estimator` to the simulator's velocity by MSE; the mean loss over the steps.
+    `reduce_gradients(params)` averages the gradients over ranks (distributed training) before each step."""
     n = history.shape[0]
     size = max(n // mini_batches, 1)
     device_type = history.device.type
@@ -21,9 +25,13 @@ def regress(actor, optimizer, history: torch.Tensor, target: torch.Tensor, epoch
             loss = (prediction.float() - target[idx]).square().mean()
             optimizer.zero_grad()
             loss.backward()
+            if reduce_gradients is not None:
+                reduce_gradients(actor.estimator.parameters())
             torch.nn.utils.clip_grad_norm_(actor.estimator.parameters(), max_grad_norm)
             optimizer.step()
             total, steps = total + loss.item(), steps + 1
+    # leave no gradient behind: PPO's update clips the actor's gradient norm, the estimator's parameters included
+    optimizer.zero_grad(set_to_none=True)
     return total / max(steps, 1)
 
 

@@ -18,13 +18,14 @@ _MATMULS = {torch.ops.aten.mm.default, torch.ops.aten.addmm.default, torch.ops.a
             torch.ops.aten.baddbmm.default}
 
 
-def time_iterations(runner, warmup: int, measured: int) -> tuple[float, float]:
-    """Median collection and learning seconds over `measured` iterations after `warmup` (compilation)."""
+def time_iterations(runner, warmup: int, measured: int) -> tuple[float, float, float]:
+    """Median collection, learning and gradient all-reduce seconds (the latter part of learning; 0 in one
+    process) over `measured` iterations after `warmup` (compilation)."""
     times = []
     log = runner.logger.log
 
     def keep(**kwargs):
-        times.append((kwargs["collect_time"], kwargs["learn_time"]))
+        times.append((kwargs["collect_time"], kwargs["learn_time"], getattr(runner.alg, "reduce_seconds", 0.0)))
 
     runner.logger.log = keep
     try:
@@ -32,7 +33,7 @@ def time_iterations(runner, warmup: int, measured: int) -> tuple[float, float]:
     finally:
         runner.logger.log = log
     kept = times[warmup:]
-    return median(c for c, _ in kept), median(u for _, u in kept)
+    return tuple(median(t[i] for t in kept) for i in range(3))
 
 
 class _Recorder(TorchDispatchMode):

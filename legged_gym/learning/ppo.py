@@ -11,14 +11,19 @@ autocast as the update (a quarter of the collection's non-physics time in fp32),
 so the stored log-probabilities come from the precision that recomputes them.
 The checkpoint gains the estimator optimizer and the
 environment's state (the growth step), so a resumed run continues the same
-G(t) curve.
+G(t) curve. Under torchrun the estimator's gradients are averaged over ranks
+like PPO's, and a stop the ranks agreed on ends training before an update.
 """
 
+import time
 from itertools import chain
 
 import torch
 from rsl_rl.algorithms import PPO
 from rsl_rl.utils import resolve_optimizer
+from rsl_rl.utils.utils import reduce_gradients_in_buckets
+
+from legged_gym.learning.distributed import TrainingStopped
 
 from legged_gym.learning.estimator import regress, velocity_error
 from legged_gym.learning.storage import GatherOnceStorage
@@ -41,6 +46,8 @@ class EstimatorPPO(PPO):
         self.estimator_num_epochs = estimator_num_epochs
         self.estimator_num_mini_batches = estimator_num_mini_batches
         self.estimator_target_group = estimator_target_group
+        self.stop_request = None  # a StopRequest, set by train.py: checked before each update
+        self.reduce_seconds = 0.0  # spent all-reducing gradients in the last update (distributed training)
 
     @staticmethod
     def construct_algorithm(obs, env, cfg, device):
@@ -55,6 +62,9 @@ class EstimatorPPO(PPO):
             return super().act(obs)
 
     def update(self) -> dict:
+        if self.stop_request is not None and self.stop_request.agreed():
+            raise TrainingStopped(self.stop_request.signal)
+        self.reduce_seconds = 0.0
         estimator_losses = self._update_estimator()
         losses = super().update()
         losses.update(estimator_losses)
@@ -73,9 +83,21 @@ class EstimatorPPO(PPO):
         obs = self.storage.observations.flatten(0, 1)
         history, target = obs[actor.history_group], obs[self.estimator_target_group]
         loss = regress(actor, self.estimator_optimizer, history, target, self.estimator_num_epochs,
-                       self.estimator_num_mini_batches, self.use_mixed_precision, self.max_grad_norm)
+                       self.estimator_num_mini_batches, self.use_mixed_precision, self.max_grad_norm,
+                       self._reduce_gradients if self.is_multi_gpu else None)
         error = velocity_error(actor, history, target).norm(dim=-1).mean().item()
         return {"estimator": loss, "estimator_velocity_error_mps": error}
+
+    def reduce_parameters(self) -> None:
+        start = time.perf_counter()
+        super().reduce_parameters()
+        self.reduce_seconds += time.perf_counter() - start
+
+    def _reduce_gradients(self, params) -> None:
+        """The estimator's gradients averaged over ranks, as rsl-rl averages PPO's."""
+        start = time.perf_counter()
+        reduce_gradients_in_buckets(params, self.gpu_world_size, self.grad_reduce_bucket_mb)
+        self.reduce_seconds += time.perf_counter() - start
 
     def save(self) -> dict:
         saved = super().save()

@@ -17,7 +17,9 @@ line is machine-readable.
 (rsl-rl's collection and learning times, median over `--iterations` after the
 compiling ones) against two floors measured in the same run: raw `Batch.step()`
 for the substeps of one rollout, and the update's matrix products replayed alone
-at their shapes and precision.
+at their shapes and precision. Under torchrun (`--num_envs` the total, shared
+over the ranks) it prints, from rank 0, collection, the update's gradient
+all-reduce and the rest of the update, without the floors.
 """
 
 import argparse
@@ -28,9 +30,9 @@ import time
 import numpy as np
 import torch
 from mujoco import batch as mj_batch
-from rsl_rl.runners import OnPolicyRunner
 
 from legged_gym.envs import task_registry
+from legged_gym.learning.distributed import DistributedRunner, ranks_from_env, share_work
 from legged_gym.learning.floors import matmul_flops, record_matmuls, replay_matmuls, time_iterations
 from legged_gym.utils.config import ConfigError, apply_overrides
 from legged_gym.utils.memory import retain_freed_memory
@@ -85,9 +87,9 @@ def _returns(alg, env) -> None:
 
 def learner_figures(env, train_cfg, iterations: int) -> dict:
     """One iteration of the task's training against its physics and matrix-product floors."""
-    runner = OnPolicyRunner(env, train_cfg.to_rsl_rl(env.cfg.obs_scales.lin_vel), None, "cpu")
+    runner = DistributedRunner(env, train_cfg.to_rsl_rl(env.cfg.obs_scales.lin_vel), None, "cpu")
     first = env.growth.step_count
-    collection, update = time_iterations(runner, warmup=2, measured=iterations)
+    collection, update, _ = time_iterations(runner, warmup=2, measured=iterations)
     substeps = (env.growth.step_count - first) / (iterations + 2)  # per rollout
     physics_floor = substeps * env.num_envs / raw_physics_rate(env, int(round(substeps)))
     alg = runner.alg
@@ -104,12 +106,28 @@ def learner_figures(env, train_cfg, iterations: int) -> dict:
             "gemm_tflops": matmul_flops(calls) / gemm_floor / 1e12, "substeps_per_rollout": substeps}
 
 
+def distributed_figures(env, train_cfg, iterations: int) -> str:
+    runner = DistributedRunner(env, train_cfg.to_rsl_rl(env.cfg.obs_scales.lin_vel), None, "cpu")
+    collection, update, reduce = time_iterations(runner, warmup=2, measured=iterations)
+    return (f"distributed: collection_s={collection:.3f} allreduce_s={reduce:.3f} update_rest_s={update - reduce:.3f} "
+            f"iteration_s={collection + update:.3f} ranks={runner.gpu_world_size} threads={torch.get_num_threads()} "
+            f"num_envs_per_rank={env.num_envs}")
+
+
 def run_learner(args, env_overrides: list[str]) -> int:
     train_cfg = task_registry.get_train_cfg(args.task)
     apply_overrides(train_cfg, [s[len("train."):] for s in args.set if s.startswith("train.")])
+    env_cfg = task_registry.get_env_cfg(args.task, [s for s in env_overrides if not s.startswith("train.")])
+    ranks = ranks_from_env()
+    share_work(ranks, env_cfg, train_cfg, sim_threads_given=args.sim_threads != 0)
     torch.manual_seed(train_cfg.seed)
     retain_freed_memory()  # as train.py does
-    env = task_registry.make_env(args.task, overrides=[s for s in env_overrides if not s.startswith("train.")])
+    env = task_registry.make_env(args.task, env_cfg)
+    if ranks.distributed:
+        line = distributed_figures(env, train_cfg, args.iterations)
+        if ranks.main:
+            print(line)
+        return 0
     f = learner_figures(env, train_cfg, args.iterations)
     print(f"terrain={env.cfg.terrain.mesh_type} G={env.G:.3f} substeps_per_rollout={f['substeps_per_rollout']:.0f} "
           f"gemm_tflops={f['gemm_tflops']:.2f} mixed_precision={train_cfg.algorithm.use_mixed_precision} "

@@ -7,15 +7,21 @@ A run goes to logs/<experiment>/<date_time>_<run_name>/: checkpoints model_<it>.
 env.yaml and train.yaml, and TensorBoard events (`tensorboard --logdir logs`).
 `--resume` loads the latest run's last checkpoint (or --load_run/--checkpoint)
 into a new run folder and continues the iteration count and the G(t) curve.
-Ctrl-C saves a checkpoint of the current iteration before exiting.
+Ctrl-C and SIGTERM (a scheduler's preemption) save a checkpoint of the current
+iteration before exiting.
+
+Under torchrun (README, "Training on several processes or machines") each rank
+simulates its share of --num_envs, rank 0 logs and saves, and every rank stops
+at the same iteration.
 """
 
+import signal
 import sys
 
 import torch
-from rsl_rl.runners import OnPolicyRunner
 
 from legged_gym.envs import task_registry
+from legged_gym.learning.distributed import DistributedRunner, StopRequest, TrainingStopped, ranks_from_env, share_work
 from legged_gym.utils import cli
 from legged_gym.utils.config import ConfigError, dump_yaml
 from legged_gym.utils.memory import retain_freed_memory
@@ -35,20 +41,28 @@ def setup(args):
     env_cfg = task_registry.get_env_cfg(args.task)
     train_cfg = task_registry.get_train_cfg(args.task)
     cli.apply_args(args, env_cfg, train_cfg)
+    ranks = ranks_from_env()
+    share_work(ranks, env_cfg, train_cfg, sim_threads_given=args.sim_threads is not None)
     if args.max_iterations is not None:
         if args.max_iterations < 1:
             raise ConfigError(f"--max_iterations must be at least 1, got {args.max_iterations}.")
         train_cfg.runner.max_iterations = args.max_iterations
     device = resolve_device(args.rl_device)
+    if ranks.distributed and device == "cuda":
+        device = f"cuda:{ranks.local_rank}"  # each rank its own GPU
     experiment = train_cfg.runner.experiment_name
     resume_from = find_checkpoint(args.log_root, experiment, args.load_run, args.checkpoint) if args.resume else None
     torch.manual_seed(train_cfg.seed)
     retain_freed_memory()
     env = task_registry.make_env(args.task, env_cfg, device=device)
-    log_dir = new_run_dir(args.log_root, experiment, train_cfg.runner.run_name)
-    dump_yaml(env_cfg, log_dir / "env.yaml")
-    dump_yaml(train_cfg, log_dir / "train.yaml")
-    runner = OnPolicyRunner(env, train_cfg.to_rsl_rl(env_cfg.obs_scales.lin_vel), str(log_dir), device)
+    log_dir = None
+    if ranks.main:
+        log_dir = new_run_dir(args.log_root, experiment, train_cfg.runner.run_name)
+        dump_yaml(env_cfg, log_dir / "env.yaml")
+        dump_yaml(train_cfg, log_dir / "train.yaml")
+    runner = DistributedRunner(env, train_cfg.to_rsl_rl(env_cfg.obs_scales.lin_vel),
+                               None if log_dir is None else str(log_dir), device)
+    runner.alg.stop_request = StopRequest(ranks, device)
     if resume_from is not None:
         load_checkpoint(runner, resume_from)
         print(f"Resumed from {resume_from} at iteration {runner.current_learning_iteration}, G = {env.G:.4f}")
@@ -65,14 +79,31 @@ def main(argv=None) -> int:
     try:
         runner.learn(train_cfg.runner.max_iterations, init_at_random_ep_len=True)
     except KeyboardInterrupt:
+        return save_and_exit(runner, log_dir, signal.SIGINT)
+    except TrainingStopped as stop:
+        return save_and_exit(runner, log_dir, stop.signum)
+    except RuntimeError as err:  # torch.distributed's errors when another rank is lost or times out
+        if not runner.is_distributed:
+            raise
+        print(f"error: rank {runner.gpu_global_rank} lost the other ranks ({str(err).splitlines()[0]}); the job "
+              "stops. The other ranks' output says why; resume from the last checkpoint with --resume.",
+              file=sys.stderr)
+        return 1
+    if log_dir is not None:
+        print(f"Run saved in {log_dir}")
+    return 0
+
+
+def save_and_exit(runner, log_dir, signum: int) -> int:
+    """Save the current iteration (rank 0), say how to continue, exit 128 + the signal's number."""
+    if log_dir is not None:
         path = log_dir / f"model_{runner.current_learning_iteration}.pt"
         runner.save(str(path))
         if runner.logger.writer is not None:
             runner.logger.writer.flush()
-        print(f"\nInterrupted: saved {path}. Continue with --resume --load_run {log_dir.name}", file=sys.stderr)
-        return 130
-    print(f"Run saved in {log_dir}")
-    return 0
+        name = signal.Signals(signum).name
+        print(f"\nStopped by {name}: saved {path}. Continue with --resume --load_run {log_dir.name}", file=sys.stderr)
+    return 128 + signum
 
 
 if __name__ == "__main__":

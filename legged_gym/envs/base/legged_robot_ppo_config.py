@@ -56,6 +56,7 @@ class RunnerCfg:
     save_interval: int = 50
     experiment_name: str = ""  # empty: the task name
     run_name: str = ""
+    dist_timeout_s: float = 300.0  # torchrun: a collective that waits this long for a lost rank fails the job
     # torch.compile of actor and critic: ~40 s of compilation, then ~12% faster learning on CPU; null: off
     torch_compile_mode: Optional[str] = "default"
     logger: str = "tensorboard"
@@ -79,6 +80,7 @@ class LeggedRobotPPOCfg:
             "num_steps_per_env": r.num_steps_per_env,
             "save_interval": r.save_interval,
             "run_name": r.run_name,
+            "dist_timeout_s": r.dist_timeout_s,
             "logger": r.logger,
             "torch_compile_mode": r.torch_compile_mode,
             "obs_groups": {"actor": ["policy"], "critic": ["critic"]},
