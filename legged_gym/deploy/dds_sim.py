@@ -1,7 +1,9 @@
 """A stand-in Go2 for rehearsing deploy_go2.py: the export's scene in MuJoCo behind `rt/lowstate` and
 `rt/lowcmd`, on the loopback interface only, the way Unitree's MuJoCo bridge stands in for the robot.
 
-Physics runs in real time at the scene's timestep, from its `start` keyframe.
+Physics runs in real time at the scene's timestep, from the robot lying flat
+(hips +-0.1, thighs 1.45, calves -2.5 rad: SATA's start, and how README asks an
+owner to lay the robot down), or from the scene's `start` keyframe.
 A thread publishes `rt/lowstate` at 500 Hz (IMU orientation, gyroscope and
 accelerometer, and per motor q, dq and the torque applied). Every physics step
 applies the newest `lowcmd` per motor, tau + kp (q_cmd - q) + kd (dq_cmd - dq),
@@ -23,23 +25,34 @@ import numpy as np
 from legged_gym.deploy.controller import load_spec
 from legged_gym.deploy.observation import body_frame, projected_gravity
 from legged_gym.deploy.unitree import lowcmd_crc, sdk_motor_index
+from legged_gym.utils.export import start_qpos
 from legged_gym.evaluation.falls import FallDetector
 from legged_gym.evaluation.summary import Summary
 
 LOWSTATE_HZ = 500.0
+LYING = {"hip": 0.1, "thigh": 1.45, "calf": -2.5}  # [rad], left hips; right hips mirrored
 FAULTS = ("stale", "tilt", "joint")
 COMMANDED_S = 0.02
 
 
+def lying_pose(joint_names) -> np.ndarray:
+    return np.array([LYING[n.split("_")[1]] * (-1 if n.split("_")[1] == "hip" and n[1] == "R" else 1)
+                     for n in joint_names])
+
+
 class DDSStandIn:
-    def __init__(self, sdk, export_dir: Path, command, domain: int = 0, fault=None, fault_at: float = 2.0):
+    def __init__(self, sdk, export_dir: Path, command, domain: int = 0, fault=None, fault_at: float = 2.0,
+                 lying: bool = True):
         self.sdk, self.fault, self.fault_at = sdk, fault, fault_at
         spec = load_spec(export_dir)
+        names = spec["joint_names"]
         self.model = mujoco.MjModel.from_xml_path(str(Path(export_dir) / spec["scene"]))
         self.data = mujoco.MjData(self.model)
-        mujoco.mj_resetDataKeyframe(self.model, self.data, self.model.key(spec["start"]["keyframe"]).id)
+        if lying:
+            self.data.qpos[:] = start_qpos(self.model, names, lying_pose(names))
+        else:
+            mujoco.mj_resetDataKeyframe(self.model, self.data, self.model.key(spec["start"]["keyframe"]).id)
         mujoco.mj_forward(self.model, self.data)
-        names = spec["joint_names"]
         self.motors = sdk_motor_index(names)
         self.qadr = np.array([self.model.joint(n).qposadr[0] for n in names])
         self.dadr = np.array([self.model.joint(n).dofadr[0] for n in names])

@@ -4,7 +4,8 @@ safety layer.
 Each tick reads the newest `lowstate`, lets the safety layer check it, runs the
 policy every `substeps` ticks and the actuator every tick, and sends the capped
 torques. A policy trained from a standing start (go2_position) first stands the
-robot up from whatever pose it finds, with its own PD law, over `STAND_UP_S`.
+robot up from whatever pose it finds over `STAND_UP_S`, with a PD law stiffer than
+its own (Kp 20 lifts the lying robot only to 0.20 m; Kp 60 to 0.30 m).
 """
 
 import threading
@@ -19,6 +20,7 @@ from legged_gym.deploy.safety import LoopTiming, SafetyLayer
 from legged_gym.deploy.unitree import Go2Link, state_from_lowstate
 
 STAND_UP_S = 2.0
+STAND_KP, STAND_KD = 60.0, 5.0  # [N m/rad], [N m s/rad]
 # the DDS callback thread waits for the GIL at most this long (Python's default, 5 ms, is a whole tick)
 REALTIME_SWITCH_S = 0.0005
 DAMPING_BEFORE_EXIT_S = 1.0  # after Ctrl-C, damping mode for this long before the program stops sending
@@ -43,11 +45,10 @@ class LoopResult:
         return "\n".join(lines)
 
 
-def stand_up_action(controller: Controller, q_start: np.ndarray, t: float) -> np.ndarray:
-    """The PD action whose target moves from q_start to the default pose over STAND_UP_S."""
-    q_default = np.asarray(controller.spec["default_joint_pos"])
+def stand_up_torques(q_default: np.ndarray, q_start: np.ndarray, state, t: float) -> np.ndarray:
+    """PD torques toward a target that moves from q_start to the default pose over STAND_UP_S."""
     target = q_start + (q_default - q_start) * min(t / STAND_UP_S, 1.0)
-    return (target - q_default) / controller.spec["actuator"]["action_scale"]
+    return STAND_KP * (target - state.q) - STAND_KD * state.qdot
 
 
 def run(controller: Controller, link: Go2Link, safety: SafetyLayer, command, seconds: float,
@@ -60,7 +61,7 @@ def run(controller: Controller, link: Go2Link, safety: SafetyLayer, command, sec
     q_start = state_from_lowstate(reading.msg, link.motors).q
     stands_up = controller.spec["start"]["pose"] == "standing" and controller.spec["actuator"]["type"] == "pd"
     policy_from = STAND_UP_S if stands_up else 0.0
-    zeros = np.zeros(len(q_start))
+    zeros, q_default = np.zeros(len(q_start)), np.asarray(controller.spec["default_joint_pos"])
     t0, policy_ticks, stopped_at = time.monotonic(), 0, None
     while (now := time.monotonic()) - t0 < seconds:
         t = now - t0
@@ -75,13 +76,14 @@ def run(controller: Controller, link: Go2Link, safety: SafetyLayer, command, sec
             link.send(zeros, kd=safety.cfg.damping)
         else:
             if t < policy_from:
-                controller.action = stand_up_action(controller, q_start, t)
+                tau = stand_up_torques(q_default, q_start, state, t)
             else:
                 if policy_ticks % controller.substeps == 0:
                     controller.act(state, command)
                     result.velocity_estimates.append(controller.velocity_estimate.copy())
                 policy_ticks += 1
-            link.send(safety.cap(controller.torques(state.q, state.qdot), t))
+                tau = controller.torques(state.q, state.qdot)
+            link.send(safety.cap(tau, t))
         result.timing.record(now, time.monotonic())
         time.sleep(max(0.0, t0 + len(result.timing.starts) * dt - time.monotonic()))
     result.reason, result.at = safety.tripped, safety.tripped_at

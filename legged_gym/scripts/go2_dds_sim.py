@@ -31,13 +31,16 @@ def main(argv=None) -> int:
     p.add_argument("--seconds", type=float, default=60.0)
     p.add_argument("--command", type=parse_command, default=[0.0, 0.0, 0.0],
                    help="the command deploy_go2 was given, for the tracking rows of the summary")
+    p.add_argument("--start", choices=("lying", "keyframe"), default="lying",
+                   help="lying flat (as on a real robot), or the scene's start keyframe (deploy_mujoco's start)")
     p.add_argument("--fault", choices=FAULTS)
     p.add_argument("--fault_at", type=float, default=2.0, help="[s] after the first lowcmd, when the fault starts")
     args = p.parse_args(argv)
     sys.setswitchinterval(REALTIME_SWITCH_S)
     try:
         export_dir = pretrained_policy_dir(args.pretrained) if args.pretrained else Path(args.policy)
-        sim = DDSStandIn(import_sdk(), export_dir, args.command, args.domain, args.fault, args.fault_at)
+        sim = DDSStandIn(import_sdk(), export_dir, args.command, args.domain, args.fault, args.fault_at,
+                         lying=args.start == "lying")
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
