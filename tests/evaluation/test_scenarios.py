@@ -91,7 +91,7 @@ def test_vertical_stomp_pushes_down_with_one_and_two_body_weights():
     assert not env.sim.xfrc_applied.any()
 
 
-def test_payload_adds_five_kg_and_slippery_sets_the_floor_friction():
+def test_payload_puts_five_kg_on_the_base_and_slippery_sets_the_floor_friction():
     light, heavy = (make_env(*c["overrides"], num_envs=1) for c in Payload().conditions())
     assert robot_mass(heavy) - robot_mass(light) == pytest.approx([5.0], abs=1e-6)
     (slippery,) = Slippery().conditions()

@@ -6,7 +6,7 @@ import pytest
 from legged_gym.sim.batch_sim import inertia_with_point_mass
 
 
-def test_point_mass_moves_com_and_adds_parallel_axis_inertia():
+def test_point_mass_moves_com_and_gains_parallel_axis_inertia():
     mass, com = np.array([2.0]), np.zeros((1, 3))
     inertia, iquat = np.array([[0.1, 0.2, 0.3]]), np.array([[1.0, 0, 0, 0]])
     total, new_com, principal, quat = inertia_with_point_mass(mass, com, inertia, iquat, np.array([1.0]),
