@@ -65,7 +65,7 @@ class DDSStandIn:
         self.tau = np.zeros(len(names))
         self.lock = threading.Lock()
         self.cmd, self.cmd_time, self.received, self.dropped, self.published = None, -1.0, 0, 0, 0
-        self.damping = 0  # lowcmd in damping mode (kd > 0, tau = 0 on every motor)
+        self.damping, self.cmd_damping = 0, False  # lowcmd in damping mode (kd > 0, tau = 0 on every motor)
         self.max_gap_s, self.last_published = 0.0, 0.0
         self.first_cmd_time = None
         self.stop = threading.Event()
@@ -84,7 +84,8 @@ class DDSStandIn:
             self.cmd, self.cmd_time = msg, time.monotonic()
             self.first_cmd_time = self.cmd_time if self.first_cmd_time is None else self.first_cmd_time
             self.received += 1
-            self.damping += all(msg.motor_cmd[i].kd > 0 and msg.motor_cmd[i].tau == 0 for i in self.motors)
+            self.cmd_damping = all(msg.motor_cmd[i].kd > 0 and msg.motor_cmd[i].tau == 0 for i in self.motors)
+            self.damping += self.cmd_damping
 
     def _motor_torques(self) -> np.ndarray:
         with self.lock:
@@ -137,8 +138,8 @@ class DDSStandIn:
             self.data.qpos[calf.qposadr[0]] = calf.range[0] - 0.6
 
     def run(self, seconds: float) -> Summary:
-        """Real-time physics for `seconds` (or until `stop`); the summary of what the robot did while it was
-        commanded (its newest lowcmd younger than COMMANDED_S)."""
+        """Real-time physics for `seconds` (or until `stop`); the summary of what the robot did in torque mode
+        (its newest lowcmd younger than COMMANDED_S and not damping)."""
         dt = self.model.opt.timestep
         summary, falls = Summary(robots=1), FallDetector(1, dt)
         publisher = threading.Thread(target=self._publish_loop, daemon=True)
@@ -151,7 +152,7 @@ class DDSStandIn:
                 self.tau = tau
                 self.data.ctrl[self.actuators] = tau
                 mujoco.mj_step(self.model, self.data)
-            if time.monotonic() - self.cmd_time < COMMANDED_S:
+            if time.monotonic() - self.cmd_time < COMMANDED_S and not self.cmd_damping:
                 self._record(summary, falls, tau)
             k += 1
             time.sleep(max(0.0, t0 + k * dt - time.monotonic()))

@@ -23,7 +23,7 @@ STAND_UP_S = 2.0
 STAND_KP, STAND_KD = 60.0, 5.0  # [N m/rad], [N m s/rad]
 # the DDS callback thread waits for the GIL at most this long (Python's default, 5 ms, is a whole tick)
 REALTIME_SWITCH_S = 0.0005
-DAMPING_BEFORE_EXIT_S = 1.0  # after Ctrl-C, damping mode for this long before the program stops sending
+DAMPING_BEFORE_EXIT_S = 1.0  # at the end of a run, damping mode for this long before the program stops sending
 
 
 @dataclass
@@ -38,7 +38,8 @@ class LoopResult:
         if self.reason:
             lines.append(f"safety: damping mode at {self.at:.2f} s: {self.reason}")
         else:
-            lines.append("safety: no trigger; torque mode throughout")
+            lines.append(f"safety: no trigger; torque mode until the {DAMPING_BEFORE_EXIT_S:.0f} s of damping that ends "
+                         "every run")
         if self.velocity_estimates:
             v = np.mean(self.velocity_estimates[len(self.velocity_estimates) // 2:], axis=0)
             lines.append(f"estimated base velocity, second half: vx {v[0]:.3f} vy {v[1]:.3f} m/s")
@@ -53,8 +54,8 @@ def stand_up_torques(q_default: np.ndarray, q_start: np.ndarray, state, t: float
 
 def run(controller: Controller, link: Go2Link, safety: SafetyLayer, command, seconds: float,
         stop: threading.Event) -> LoopResult:
-    """Torque mode until `seconds` pass, then damping mode until they do; Ctrl-C (`stop`) ends it after
-    DAMPING_BEFORE_EXIT_S of damping."""
+    """Torque mode for `seconds` unless the safety layer latches damping mode; the run ends (time up, or
+    Ctrl-C via `stop`) with DAMPING_BEFORE_EXIT_S of damping mode, so that the motors never keep a last torque."""
     dt = controller.sim_dt
     result = LoopResult(LoopTiming(dt))
     reading = link.wait_for_state(2.0)
@@ -62,17 +63,19 @@ def run(controller: Controller, link: Go2Link, safety: SafetyLayer, command, sec
     stands_up = controller.spec["start"]["pose"] == "standing" and controller.spec["actuator"]["type"] == "pd"
     policy_from = STAND_UP_S if stands_up else 0.0
     zeros, q_default = np.zeros(len(q_start)), np.asarray(controller.spec["default_joint_pos"])
-    t0, policy_ticks, stopped_at = time.monotonic(), 0, None
-    while (now := time.monotonic()) - t0 < seconds:
+    t0, policy_ticks, ending = time.monotonic(), 0, None
+    while True:
+        now = time.monotonic()
         t = now - t0
-        if stop.is_set():
-            stopped_at = t if stopped_at is None else stopped_at
+        if stop.is_set() and ending is None:
             safety.trip("Ctrl-C", t)
-            if t - stopped_at > DAMPING_BEFORE_EXIT_S:
-                break
+        if ending is None and (stop.is_set() or t >= seconds):
+            ending = t
+        if ending is not None and t - ending > DAMPING_BEFORE_EXIT_S:
+            break
         reading = link.latest()
         state = state_from_lowstate(reading.msg, link.motors)
-        if safety.check(state, now - reading.received, t):
+        if ending is not None or safety.check(state, now - reading.received, t):
             link.send(zeros, kd=safety.cfg.damping)
         else:
             if t < policy_from:

@@ -2,6 +2,7 @@
 them; and the wire details (the SDK's motor order, the CRC the robot checks)."""
 
 import ctypes
+import re
 import signal
 import subprocess
 import sys
@@ -12,7 +13,7 @@ import numpy as np
 import pytest
 
 from legged_gym.deploy.rehearsal import SCRIPTS, SIM_LEAD_S, rehearse
-from legged_gym.deploy.sim2sim import rollout
+from legged_gym.deploy import sim2sim
 from legged_gym.deploy.unitree import import_sdk, lowcmd_crc, sdk_motor_index
 from legged_gym.utils.config import ConfigError
 from legged_gym.utils.runs import pretrained_policy_dir
@@ -35,6 +36,10 @@ def dds(sdk):
                            capture_output=True, text=True, timeout=60)
     if probe.returncode != 0:
         pytest.skip(f"DDS cannot start on lo: {(probe.stderr.strip().splitlines() or ['?'])[-1]}")
+
+
+def damping_commands(run) -> int:
+    return int(run.sim_out.split(" in damping mode")[0].rsplit("(", 1)[1])
 
 
 def test_dds_sdk_motor_order_is_fr_fl_rr_rl():
@@ -61,13 +66,16 @@ def test_dds_lowcmd_crc_equals_the_sdks_own(sdk, monkeypatch):
 def test_dds_rehearsal_walks_and_agrees_with_deploy_mujoco(dds):
     run = rehearse(POLICY, [1.0, 0.0, 0.0], 6.0)
     assert run.deploy_rc == 0, run.deploy_out
-    assert "no trigger" in run.deploy_out and "loop timing: 1200 ticks at 200 Hz" in run.deploy_out
-    assert "0 dropped for a bad CRC" in run.sim_out and "(0 in damping mode)" in run.sim_out
+    ticks = int(re.search(r"loop timing: (\d+) ticks at 200 Hz", run.deploy_out).group(1))
+    assert "no trigger" in run.deploy_out and abs(ticks - 1400) <= 2  # 6 s of torque mode, 1 s of damping
+    assert "0 dropped for a bad CRC" in run.sim_out
+    assert 150 < damping_commands(run) < 260  # the 1 s of damping mode that ends every run
     vx, tau = run.figure("achieved")[0], run.figure("torque |tau|")[0]
-    # the stand-in's torques land one physics substep late on average, as deploy_mujoco models with latency 1
-    lockstep = rollout(POLICY, [1.0, 0.0, 0.0], 6.0, latency_substeps=1).figures()
-    assert vx == pytest.approx(lockstep["vel"][0], rel=0.2)
-    assert tau == pytest.approx(lockstep["tau_mean"], rel=0.2)
+    # the stand-in's torques land 0 to 1 physics substep late: between deploy_mujoco's lockstep and latency 1
+    bounds = [sim2sim.rollout(POLICY, [1.0, 0.0, 0.0], 6.0, latency_substeps=n).figures() for n in (0, 1)]
+    for value, key in ((vx, "vel"), (tau, "tau_mean")):
+        ends = [b[key][0] if key == "vel" else b[key] for b in bounds]
+        assert 0.9 * min(ends) <= value <= 1.1 * max(ends), (key, value, ends)
 
 
 @pytest.mark.parametrize("fault, reason", [("stale", "stale lowstate"), ("tilt", "base tilted"),
@@ -76,9 +84,8 @@ def test_dds_fault_puts_the_robot_in_damping_mode(dds, fault, reason):
     run = rehearse(POLICY, [0.0, 0.0, 0.0], 4.0, fault=fault, fault_at=2.0)
     assert run.deploy_rc == 3, run.deploy_out
     assert f"damping mode at 2." in run.deploy_out and reason in run.deploy_out, run.deploy_out
-    if fault != "stale":  # a stale robot still gets damping commands, but they no longer show in a lowstate
-        damping = int(run.sim_out.split(" in damping mode")[0].rsplit("(", 1)[1])
-        assert damping > 100, run.sim_out
+    if fault != "stale":  # damping from 2 s to the end of the 4 s run, and the 1 s after it
+        assert damping_commands(run) > 400, run.sim_out
 
 
 def test_dds_ctrl_c_damps_then_exits_with_timing(dds):
