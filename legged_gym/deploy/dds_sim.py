@@ -48,11 +48,7 @@ class DDSStandIn:
         names = spec["joint_names"]
         self.model = mujoco.MjModel.from_xml_path(str(Path(export_dir) / spec["scene"]))
         self.data = mujoco.MjData(self.model)
-        if lying:
-            self.data.qpos[:] = start_qpos(self.model, names, lying_pose(names))
-        else:
-            mujoco.mj_resetDataKeyframe(self.model, self.data, self.model.key(spec["start"]["keyframe"]).id)
-        mujoco.mj_forward(self.model, self.data)
+        self._place_robot(spec, lying)
         self.motors = sdk_motor_index(names)
         self.qadr = np.array([self.model.joint(n).qposadr[0] for n in names])
         self.dadr = np.array([self.model.joint(n).dofadr[0] for n in names])
@@ -69,12 +65,24 @@ class DDSStandIn:
         self.max_gap_s, self.last_published = 0.0, 0.0
         self.first_cmd_time = None
         self.stop = threading.Event()
-        sdk.channel.ChannelFactoryInitialize(domain, "lo")
-        self.pub = sdk.channel.ChannelPublisher("rt/lowstate", sdk.LowState_)
+        self._open_channels(domain)
+
+    def _place_robot(self, spec: dict, lying: bool) -> None:
+        names = spec["joint_names"]
+        if lying:
+            self.data.qpos[:] = start_qpos(self.model, names, lying_pose(names))
+        else:
+            mujoco.mj_resetDataKeyframe(self.model, self.data, self.model.key(spec["start"]["keyframe"]).id)
+        mujoco.mj_forward(self.model, self.data)
+
+    def _open_channels(self, domain: int) -> None:
+        """rt/lowstate out and rt/lowcmd in, on the loopback interface only."""
+        self.sdk.channel.ChannelFactoryInitialize(domain, "lo")
+        self.pub = self.sdk.channel.ChannelPublisher("rt/lowstate", self.sdk.LowState_)
         self.pub.Init()
-        self.sub = sdk.channel.ChannelSubscriber("rt/lowcmd", sdk.LowCmd_)
+        self.sub = self.sdk.channel.ChannelSubscriber("rt/lowcmd", self.sdk.LowCmd_)
         self.sub.Init(self._on_lowcmd, 10)
-        self.state_msg = sdk.new_lowstate()
+        self.state_msg = self.sdk.new_lowstate()
 
     def _on_lowcmd(self, msg) -> None:
         if lowcmd_crc(msg) != msg.crc:
