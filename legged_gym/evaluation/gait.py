@@ -24,7 +24,7 @@ CONTACT_N = 1.0
 def foot_contacts(env) -> np.ndarray:
     """(num_envs, 4) bool: each foot of each robot on the ground now."""
     ids = [env.sim.model.body(f).id for f in FEET]
-    return env.sim.cfrc_ext[:, ids, 5] > CONTACT_N
+    return env.sim.contact_forces()[:, ids, 2] > CONTACT_N
 
 
 def debounce(contacts: np.ndarray, dt: float, min_phase_s: float) -> np.ndarray:

@@ -126,8 +126,8 @@ class BatchSim:
         self.qvel = self.batch.bind("qvel")
         self.ctrl = self.batch.bind("ctrl")
         self.sensordata = self.batch.bind("sensordata")
-        # (num_envs, nbody, 6) external (contact) wrench per body, [torque, force] in the world frame; MuJoCo
-        # computes it for the IMU's accelerometer anyway
+        # (num_envs, nbody, 6) external wrench per body, [torque, force] in the world frame: contacts plus
+        # xfrc_applied (see contact_forces); MuJoCo computes it for the IMU's accelerometer anyway
         self.cfrc_ext = self.batch.bind("cfrc_ext")
         self.xpos = self.batch.bind("xpos")  # (num_envs, nbody, 3) body frames' positions, world
         self.xfrc_applied = self.batch.bind("xfrc_applied")  # (num_envs, nbody, 6) [force, torque], world frame
@@ -139,6 +139,11 @@ class BatchSim:
         acc = model.sensor("imu_acc")
         self.acc_slice = slice(acc.adr[0], acc.adr[0] + 3)
         self._warnings = self.batch.warning[:, :, 1]
+
+    def contact_forces(self) -> np.ndarray:
+        """(num_envs, nbody, 3) contact force on each body [N], world frame: cfrc_ext's force without the
+        forces applied through xfrc_applied (a disturbance is not a contact)."""
+        return self.cfrc_ext[:, :, 3:] - self.xfrc_applied[:, :, :3]
 
     @property
     def threads(self) -> int:

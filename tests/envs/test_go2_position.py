@@ -110,3 +110,17 @@ def test_base_contact_ends_the_episode():
     env.contact_forces[1, env.termination_bodies[0], 2] = 20.0
     env.check_termination()
     assert env.termination_flags["base_contact"].tolist() == [False, True] and env.reset_buf[1]
+
+
+def test_a_force_applied_to_the_base_is_not_a_contact():
+    """A robustness push goes through xfrc_applied, which MuJoCo adds to cfrc_ext: it must not end the episode."""
+    env = make()
+    base = env.sim.model.body(env.cfg.asset.base_body).id
+    env.sim.qpos[:, 2] += 1.0  # in the air: no contact at all
+    env.sim.xfrc_applied[:, base, 1] = 300.0
+    env.sim.step()
+    env._refresh_state()
+    assert abs(env.sim.cfrc_ext[0, base, 4] - 300.0) < 1e-6  # MuJoCo counts it as external
+    assert env.contact_forces[:, base].abs().max() < 1e-4
+    env.check_termination()
+    assert not env.termination_flags["base_contact"].any()

@@ -48,7 +48,7 @@ class Go2Position(Go2Robot):
 
     def _refresh_state(self):
         super()._refresh_state()
-        force = torch.tensor(self.sim.cfrc_ext[:, :, 3:], dtype=torch.float32)
+        force = torch.tensor(self.sim.contact_forces(), dtype=torch.float32)
         self.contact_forces = torch.nan_to_num(force, 0.0, 0.0, 0.0)
 
     def _reset_observation_state(self, env_ids):
