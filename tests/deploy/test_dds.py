@@ -83,7 +83,7 @@ def test_dds_rehearsal_walks_and_agrees_with_deploy_mujoco(dds):
 def test_dds_fault_puts_the_robot_in_damping_mode(dds, fault, reason):
     run = rehearse(POLICY, [0.0, 0.0, 0.0], 4.0, fault=fault, fault_at=2.0)
     assert run.deploy_rc == 3, run.deploy_out
-    assert f"damping mode at 2." in run.deploy_out and reason in run.deploy_out, run.deploy_out
+    assert "damping mode at 2." in run.deploy_out and reason in run.deploy_out, run.deploy_out
     if fault != "stale":  # damping from 2 s to the end of the 4 s run, and the 1 s after it
         assert damping_commands(run) > 400, run.sim_out
 
