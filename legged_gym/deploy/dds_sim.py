@@ -24,6 +24,7 @@ import numpy as np
 
 from legged_gym.deploy.controller import load_spec
 from legged_gym.deploy.observation import body_frame, projected_gravity
+from legged_gym.deploy.sim2sim import read_sensors
 from legged_gym.deploy.unitree import lowcmd_crc, sdk_motor_index
 from legged_gym.utils.export import start_qpos
 from legged_gym.evaluation.falls import FallDetector
@@ -56,7 +57,6 @@ class DDSStandIn:
         self.actuators = np.array([actuator_of[self.model.joint(n).id] for n in names])
         self.ctrl_range = self.model.actuator_ctrlrange[self.actuators]
         self.tilted = False
-        self.acc_adr = self.model.sensor("imu_acc").adr[0]
         self.command = np.asarray(command, dtype=np.float64)
         self.tau = np.zeros(len(names))
         self.lock = threading.Lock()
@@ -120,14 +120,15 @@ class DDSStandIn:
             time.sleep(max(0.0, t0 + k * period - time.monotonic()))
 
     def _fill_lowstate(self, msg, tick: int) -> None:
-        d = self.data
+        """The reading deploy_mujoco gives its controller (`sim2sim.read_sensors`), in the SDK's motor order."""
+        state = read_sensors(self.model, self.data, self.qadr, self.dadr)
         msg.tick = tick
-        msg.imu_state.quaternion = d.qpos[3:7].tolist()
-        msg.imu_state.gyroscope = d.qvel[3:6].tolist()
-        msg.imu_state.accelerometer = d.sensordata[self.acc_adr:self.acc_adr + 3].tolist()
+        msg.imu_state.quaternion = state.quat.tolist()
+        msg.imu_state.gyroscope = state.gyro.tolist()
+        msg.imu_state.accelerometer = state.acc.tolist()
         for j, i in enumerate(self.motors):
             s = msg.motor_state[i]
-            s.q, s.dq, s.tau_est = float(d.qpos[self.qadr[j]]), float(d.qvel[self.dadr[j]]), float(self.tau[j])
+            s.q, s.dq, s.tau_est = float(state.q[j]), float(state.qdot[j]), float(self.tau[j])
 
     def _fault_due(self, within_s: float = float("inf")) -> bool:
         """Whether the fault's time has come (and not passed by within_s); its clock starts at the first lowcmd."""

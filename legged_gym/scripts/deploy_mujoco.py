@@ -36,10 +36,6 @@ def main(argv=None) -> int:
     args = p.parse_args(argv)
     try:
         export_dir = pretrained_policy_dir(args.pretrained) if args.pretrained else Path(args.policy)
-    except ConfigError as err:
-        print(f"error: {err}", file=sys.stderr)
-        return 2
-    try:
         summary = rollout(export_dir, args.command, args.seconds, args.latency_substeps)
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)

@@ -12,12 +12,12 @@ fall, no ended episode and no diverged simulation during the phase. The last
 line is `robustness: <scenario>=<success fraction> ...`.
 """
 
-import json
 import sys
 import time
 from pathlib import Path
 
 from legged_gym import LEGGED_GYM_ROOT_DIR
+from legged_gym.deploy.controller import load_spec
 from legged_gym.evaluation import figures
 from legged_gym.evaluation.policies import add_policy_args, load_exported, load_policy, resolve_pretrained
 from legged_gym.evaluation.robustness import run_scenario, solver_settings, summary_line, table
@@ -125,7 +125,7 @@ def main(argv=None) -> int:
     report = Path(args.report)
     write_report(report, per_policy, solver,
                  "python legged_gym/scripts/robustness.py " + " ".join(argv or sys.argv[1:]), time.perf_counter() - start)
-    joint_names = json.loads((folder / "deploy.json").read_text())["joint_names"]
+    joint_names = load_spec(folder)["joint_names"]
     if "single_leg_failure" in names:
         figures.single_leg_failure(per_policy, report.with_name("robustness_single_leg_failure.png"), joint_names)
     if "side_push" in names:

@@ -24,11 +24,11 @@ import numpy as np
 import torch
 from torch import nn
 
+from legged_gym.deploy.controller import load_spec
 from legged_gym.deploy.observation import FORMAT_VERSION
 from legged_gym.envs.go2.go2_robot import ACC_SCALE
 from legged_gym.sim.batch_sim import build_spec, set_joint_ranges
 from legged_gym.sim.terrain import Terrain, TerrainCfg
-from legged_gym.utils.config import ConfigError
 
 HISTORY_FRAME = ["q - q_default", "qdot", "acc", "w", "g"]
 
@@ -60,9 +60,7 @@ class ExportedPolicy:
 
     def __init__(self, export_dir: Path):
         export_dir = Path(export_dir)
-        if not (export_dir / "deploy.json").is_file():
-            raise ConfigError(f"{export_dir} has no deploy.json; export a policy with play.py first.")
-        self.spec = json.loads((export_dir / "deploy.json").read_text())
+        self.spec = load_spec(export_dir)
         self.graph = torch.jit.load(str(export_dir / self.spec["policy"]["torchscript"]))
 
     def __call__(self, obs) -> torch.Tensor:
