@@ -70,6 +70,6 @@ def tracking_rows(export_dir: Path, seconds: float, commands=TRACKING_COMMANDS) 
     return rows
 
 
-TABLE_HEADER = ("| policy | command vx,vy,yaw | rehearsal: achieved | rehearsal: |tau| N m | lockstep: achieved | "
-                "lockstep: |tau| | latency 1: achieved | latency 1: |tau| | falls | safety |\n"
+TABLE_HEADER = ("| policy | command vx,vy,yaw | rehearsal: achieved | rehearsal: mean \\|tau\\| N m | lockstep: achieved | "
+                "lockstep: \\|tau\\| | latency 1: achieved | latency 1: \\|tau\\| | falls | safety |\n"
                 "|---|---|---|---|---|---|---|---|---|---|")
