@@ -1,5 +1,6 @@
 """Registered tasks: go2_sata, the paper's two ablations, go2_sata_turning (not the paper), go2_sata_fast
-(the paper's method with its growth compressed 4x) and go2_position (the position-based baseline)."""
+(the paper's method with its growth compressed 4x), go2_sata_fast_turning (both changes) and go2_position
+(the position-based baseline)."""
 
 from dataclasses import dataclass, field
 
@@ -36,11 +37,23 @@ class Go2SataTurningCfg(Go2SataCfg):
     commands: CommandsCfg = field(default_factory=lambda: CommandsCfg(min_lin_vel_norm=0.25))
 
 
+def compressed_growth() -> GrowthCfg:
+    """The paper's Gompertz growth 4x faster: k 1.2e-4, t0 6,000 substeps (paper: 3e-5, 24,000)."""
+    return GrowthCfg(k=1.2e-4, t0=6000.0)
+
+
 @dataclass
 class Go2SataFastCfg(Go2SataCfg):
     """The paper's method with growth compressed 4x (k 1.2e-4, t0 6,000 substeps; paper: 3e-5, 24,000):
     with 4096 envs G reaches 0.5 near iteration 240 and 0.84 near 650. Everything else is the paper's."""
-    growth: GrowthCfg = field(default_factory=lambda: GrowthCfg(k=1.2e-4, t0=6000.0))
+    growth: GrowthCfg = field(default_factory=compressed_growth)
+
+
+@dataclass
+class Go2SataFastTurningCfg(Go2SataTurningCfg):
+    """go2_sata_turning's reward and commands with go2_sata_fast's growth: the one-hour recipe that also
+    turns in place."""
+    growth: GrowthCfg = field(default_factory=compressed_growth)
 
 
 task_registry.register("go2_sata", Go2Sata, Go2SataCfg, LeggedRobotPPOCfg)
@@ -48,4 +61,5 @@ task_registry.register("go2_sata_no_biomech", Go2Sata, Go2SataNoBiomechCfg, Legg
 task_registry.register("go2_sata_no_growth", Go2Sata, Go2SataNoGrowthCfg, LeggedRobotPPOCfg)
 task_registry.register("go2_sata_turning", Go2Sata, Go2SataTurningCfg, LeggedRobotPPOCfg)
 task_registry.register("go2_sata_fast", Go2Sata, Go2SataFastCfg, LeggedRobotPPOCfg)
+task_registry.register("go2_sata_fast_turning", Go2Sata, Go2SataFastTurningCfg, LeggedRobotPPOCfg)
 task_registry.register("go2_position", Go2Position, Go2PositionCfg, LeggedRobotPPOCfg)

@@ -168,11 +168,22 @@ def test_learning_curves_png_from_a_run(log_root, tmp_path, capsys):
 
 
 def test_learning_curves_join_a_resumed_run_without_repeating_iterations(log_root):
-    from legged_gym.scripts import plot_curves
+    from legged_gym.evaluation.curves import read_scalars
     (run_dir,) = (log_root / "go2_sata").iterdir()
-    once, twice = plot_curves.read_scalars([run_dir]), plot_curves.read_scalars([run_dir, run_dir])
+    once, twice = read_scalars([run_dir]), read_scalars([run_dir, run_dir])
     assert once["Growth/G"][0] == [0, 1]
     assert twice == once
+
+
+def test_labelled_runs_are_drawn_as_one_curve_each(log_root, tmp_path, capsys):
+    from legged_gym.scripts import plot_curves
+    (run_dir,) = (log_root / "go2_sata").iterdir()
+    out = tmp_path / "compare.png"
+    assert plot_curves.main([f"a={run_dir}", f"b={run_dir},{run_dir}", "--out", str(out)]) == 0
+    assert out.stat().st_size > 10_000
+    assert plot_curves.runs_by_label([f"a={run_dir}", f"b={run_dir},{run_dir}"]) == {"a": [run_dir], "b": [run_dir] * 2}
+    assert plot_curves.main([f"a={run_dir}", str(run_dir), "--out", str(out)]) == 2
+    assert "label every run" in capsys.readouterr().err
 
 
 def test_truncated_checkpoints_are_skipped_or_named(log_root, tmp_path, capsys):

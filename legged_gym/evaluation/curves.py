@@ -1,0 +1,51 @@
+"""Learning curves from a run's TensorBoard events, one line per run on shared panels."""
+
+from pathlib import Path
+
+PANELS = [("Train/mean_reward", "mean episode reward"),
+          ("Episode/rew_tracking_x", "tracking-x reward per second of episode"),
+          ("Growth/G", "growth G(t)"),
+          ("Metrics/base_height", "mean base height above terrain [m]"),
+          ("Metrics/standing_fraction", "fraction of robots standing (base > 0.2 m)")]
+
+
+def has_events(run: Path) -> bool:
+    return any(Path(run).glob("events.out.tfevents.*"))
+
+
+def read_scalars(runs: list, tags=tuple(t for t, _ in PANELS)) -> dict:
+    """tag -> (iterations, values) over the folders of one run in order (a run resumed with --resume
+    continues in a new folder); a later folder overwrites the iterations it repeats."""
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+    merged = {}
+    for run in runs:
+        events = EventAccumulator(str(run), size_guidance={"scalars": 0})
+        events.Reload()
+        present = events.Tags()["scalars"]
+        for tag in tags:
+            if tag in present:
+                merged.setdefault(tag, {}).update((s.step, s.value) for s in events.Scalars(tag))
+    return {tag: tuple(map(list, zip(*sorted(points.items())))) for tag, points in merged.items()}
+
+
+def plot(curves_by_run: dict, out: Path, title: str, panels=PANELS) -> None:
+    """One panel per tag, one line per run (`{label: read_scalars(...)}`); a legend when there are several."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(1, len(panels), figsize=(4 * len(panels), 3.2))
+    for ax, (tag, label) in zip(axes, panels):
+        for run, curves in curves_by_run.items():
+            if tag in curves:
+                ax.plot(*curves[tag], label=run, lw=1.0)
+        ax.set_title(label, fontsize=10)
+        ax.set_xlabel("iteration")
+        ax.grid(alpha=0.3)
+    if len(curves_by_run) > 1:
+        axes[0].legend(fontsize=8)
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    tmp = Path(out).with_name(f".{Path(out).stem}.part.png")
+    fig.savefig(tmp, dpi=90)
+    plt.close(fig)
+    tmp.replace(out)
