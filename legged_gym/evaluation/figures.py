@@ -1,4 +1,5 @@
-"""The robustness report's figures: the single-leg-failure response and push success against dv."""
+"""The reports' figures: robustness (single-leg-failure response, push success against dv) and the
+ablation (speed test, foot-contact timelines)."""
 
 from pathlib import Path
 
@@ -45,6 +46,41 @@ def push_success(per_policy: dict, path: Path) -> None:
         ax.set_ylim(-0.05, 1.05)
     axes[0].set_ylabel("success")
     axes[0].legend(fontsize=8)
+    _save(fig, plt, path)
+
+
+def speed_test(rows_by_policy: dict, path: Path, speeds) -> None:
+    """Cumulative reward and |vx - command| at each test speed, one group of bars per speed."""
+    plt = _pyplot()
+    fig, axes = plt.subplots(1, 2, figsize=(10, 3.6))
+    width = 0.8 / len(rows_by_policy)
+    for k, (policy, rows) in enumerate(rows_by_policy.items()):
+        picked = [next(r for r in rows if r["speed"] == s) for s in speeds]
+        x = [i + k * width for i in range(len(speeds))]
+        axes[0].bar(x, [r["reward"] for r in picked], width, yerr=[r["reward_std"] for r in picked], label=policy)
+        axes[1].bar(x, [r["vx_err"] for r in picked], width, label=policy)
+    for ax, title in zip(axes, ("cumulative reward over the walk", "mean |vx - command| [m/s]")):
+        ax.set_xticks([i + 0.4 - width / 2 for i in range(len(speeds))], [f"{s:g} m/s" for s in speeds])
+        ax.set_title(title, fontsize=10)
+    axes[0].legend(fontsize=8)
+    _save(fig, plt, path)
+
+
+def gait_timelines(rows_by_policy: dict, path: Path, speeds, dt: float) -> None:
+    """One robot's foot contacts per policy (rows) and speed (columns); dark: on the ground."""
+    from legged_gym.evaluation.gait import FEET, debounce
+    plt = _pyplot()
+    fig, axes = plt.subplots(len(rows_by_policy), len(speeds), figsize=(4 * len(speeds), 1.4 * len(rows_by_policy) + 0.6),
+                             squeeze=False)
+    for i, (policy, rows) in enumerate(rows_by_policy.items()):
+        for j, speed in enumerate(speeds):
+            c = debounce(next(r for r in rows if r["speed"] == speed)["timeline"], dt, 0.02)[: int(round(3.0 / dt))]
+            ax = axes[i, j]
+            ax.imshow(c.T, aspect="auto", cmap="Greys", interpolation="nearest", extent=(0, len(c) * dt, 3.5, -0.5))
+            ax.set_yticks(range(4), [f.split("_")[0] for f in FEET], fontsize=7)
+            ax.set_title(f"{policy}, {speed:g} m/s", fontsize=8)
+    for ax in axes[-1]:
+        ax.set_xlabel("time after 1 s of walking [s]", fontsize=8)
     _save(fig, plt, path)
 
 
