@@ -1,7 +1,10 @@
 """What one training iteration costs against what it must cost: rsl-rl's own timings and a matrix-product floor.
 
 `time_iterations` runs the runner's unmodified `learn` and keeps its collection
-and learning times per iteration. `record_matmuls` lists every matrix product a
+and learning times per iteration. `RolloutPhysics` records the physics of the
+last rollout (the batch's state before it, each substep's controls) and replays
+it with nothing but `Batch.step()`: the same robots, models, contacts and
+solver warm start, so the floor is the rollout's own physics. `record_matmuls` lists every matrix product a
 piece of code runs (operator, operand shapes, strides and dtypes, as dispatched
 to ATen) and `replay_matmuls` times those products alone on fresh operands: the
 floor that no implementation of the same network, batch and precision can beat
@@ -11,6 +14,7 @@ on this CPU.
 import time
 from statistics import median
 
+import numpy as np
 import torch
 from torch.utils._python_dispatch import TorchDispatchMode
 
@@ -18,14 +22,16 @@ _MATMULS = {torch.ops.aten.mm.default, torch.ops.aten.addmm.default, torch.ops.a
             torch.ops.aten.baddbmm.default}
 
 
-def time_iterations(runner, warmup: int, measured: int) -> tuple[float, float, float]:
+def time_iterations(runner, warmup: int, measured: int, after_each=None) -> tuple[float, float, float]:
     """Median collection, learning and gradient all-reduce seconds (the latter part of learning; 0 in one
-    process) over `measured` iterations after `warmup` (compilation)."""
+    process) over `measured` iterations after `warmup` (compilation); `after_each()` runs after every one."""
     times = []
     log = runner.logger.log
 
     def keep(**kwargs):
         times.append((kwargs["collect_time"], kwargs["learn_time"], getattr(runner.alg, "reduce_seconds", 0.0)))
+        if after_each is not None:
+            after_each()
 
     runner.logger.log = keep
     try:
@@ -34,6 +40,47 @@ def time_iterations(runner, warmup: int, measured: int) -> tuple[float, float, f
         runner.logger.log = log
     kept = times[warmup:]
     return tuple(median(t[i] for t in kept) for i in range(3))
+
+
+class RolloutPhysics:
+    """Wraps a BatchSim's `step` to record each rollout's physics; `replay_seconds` times the last one.
+
+    Robots the env reset during the rollout are not reset in the replay (they go on from where they
+    were with the controls meant for their new state), a few percent of the substeps at most."""
+
+    def __init__(self, sim):
+        self.sim, self._step = sim, sim.step
+        self.start, self.controls, self.last = None, [], None
+        sim.step = self._recording_step
+
+    def _recording_step(self):
+        if self.start is None:
+            self.start = self.sim.batch.state.copy()
+        self.controls.append(self.sim.ctrl.copy())
+        return self._step()
+
+    def end_rollout(self) -> None:
+        """Called between iterations: what was recorded since the last call is the last rollout."""
+        self.last = (self.start, self.controls, self.sim.batch.state.copy())
+        self.start, self.controls = None, []
+
+    def replay(self) -> tuple[float, float]:
+        """Seconds of `Batch.step()` alone for the last rollout's substeps from its start state, and the
+        share of robots whose replay ended where the rollout did (those not reset on the way); the
+        batch's state is put back afterwards."""
+        self.sim.step = self._step
+        start, controls, end = self.last
+        batch, now = self.sim.batch, self.sim.batch.state.copy()
+        batch.state[:] = start
+        seconds = 0.0
+        for ctrl in controls:
+            self.sim.ctrl[:] = ctrl
+            t = time.perf_counter()
+            batch.step()
+            seconds += time.perf_counter() - t
+        same = np.isclose(batch.state, end, rtol=1e-6, atol=1e-9).all(1).mean()
+        batch.state[:] = now
+        return seconds, float(same)
 
 
 class _Recorder(TorchDispatchMode):

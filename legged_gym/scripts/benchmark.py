@@ -15,9 +15,10 @@ line is machine-readable.
 
 `--learner` times whole training iterations of the task's own runner instead
 (rsl-rl's collection and learning times, median over `--iterations` after the
-compiling ones) against two floors measured in the same run: raw `Batch.step()`
-for the substeps of one rollout, and the update's matrix products replayed alone
-at their shapes and precision. Under torchrun (`--num_envs` the total, shared
+compiling ones) against two floors measured in the same run: the last rollout's
+physics replayed with nothing but `Batch.step()` (its start state, its controls
+substep by substep), and the update's matrix products replayed alone at their
+shapes and precision. Under torchrun (`--num_envs` the total, shared
 over the ranks) it prints, from rank 0, collection, the update's gradient
 all-reduce and the rest of the update, without the floors.
 """
@@ -33,7 +34,8 @@ from mujoco import batch as mj_batch
 
 from legged_gym.envs import task_registry
 from legged_gym.learning.distributed import DistributedRunner, ranks_from_env, share_work
-from legged_gym.learning.floors import matmul_flops, record_matmuls, replay_matmuls, time_iterations
+from legged_gym.learning.floors import (RolloutPhysics, matmul_flops, record_matmuls, replay_matmuls,
+                                       time_iterations)
 from legged_gym.utils.config import ConfigError, apply_overrides
 from legged_gym.utils.memory import retain_freed_memory
 
@@ -88,10 +90,9 @@ def _returns(alg, env) -> None:
 def learner_figures(env, train_cfg, iterations: int) -> dict:
     """One iteration of the task's training against its physics and matrix-product floors."""
     runner = DistributedRunner(env, train_cfg.to_rsl_rl(env.cfg.obs_scales.lin_vel), None, "cpu")
-    first = env.growth.step_count
-    collection, update, _ = time_iterations(runner, warmup=2, measured=iterations)
-    substeps = (env.growth.step_count - first) / (iterations + 2)  # per rollout
-    physics_floor = substeps * env.num_envs / raw_physics_rate(env, int(round(substeps)))
+    physics = RolloutPhysics(env.sim)
+    collection, update, _ = time_iterations(runner, warmup=2, measured=iterations, after_each=physics.end_rollout)
+    (physics_floor, replay_match), substeps = physics.replay(), len(physics.last[1])
     alg = runner.alg
     compiled = alg.actor, alg.critic
     alg.actor, alg.critic = alg._raw_actor, alg._raw_critic  # the products as eager mode dispatches them
@@ -103,7 +104,8 @@ def learner_figures(env, train_cfg, iterations: int) -> dict:
             "collection_ratio": collection / physics_floor, "update_s": update, "gemm_floor_s": gemm_floor,
             "update_ratio": update / gemm_floor, "iteration_s": collection + update,
             "threads": torch.get_num_threads(), "num_envs": env.num_envs,
-            "gemm_tflops": matmul_flops(calls) / gemm_floor / 1e12, "substeps_per_rollout": substeps}
+            "gemm_tflops": matmul_flops(calls) / gemm_floor / 1e12, "substeps_per_rollout": substeps,
+            "replay_match": replay_match}
 
 
 def distributed_figures(env, train_cfg, iterations: int) -> str:
@@ -130,6 +132,7 @@ def run_learner(args, env_overrides: list[str]) -> int:
         return 0
     f = learner_figures(env, train_cfg, args.iterations)
     print(f"terrain={env.cfg.terrain.mesh_type} G={env.G:.3f} substeps_per_rollout={f['substeps_per_rollout']:.0f} "
+          f"replay_match={f['replay_match']:.3f} "
           f"gemm_tflops={f['gemm_tflops']:.2f} mixed_precision={train_cfg.algorithm.use_mixed_precision} "
           f"compile={train_cfg.runner.torch_compile_mode}")
     keys = ("collection_s", "physics_floor_s", "collection_ratio", "update_s", "gemm_floor_s", "update_ratio",
