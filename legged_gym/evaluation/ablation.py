@@ -33,17 +33,17 @@ def walk(env, policy, speed_list: list[float], robots: int, seconds: float) -> d
     command = torch.zeros(n, 3)
     obs = env.get_observations()
     falls = FallDetector(n, env.step_dt)
-    reward, vx, contacts, t = np.zeros(n), [], [], -SETTLE_S
+    reward, vx, contacts = np.zeros(n), [], []
     env.set_fixed_commands(command, observe=False)
-    while t < seconds - 1e-9:
-        if t >= 0 and not command[:, 0].any():
-            command[:, 0] = torch.tensor(speed_list).repeat_interleave(robots)
+    settle_steps, walk_steps = round(SETTLE_S / env.step_dt), round(seconds / env.step_dt)  # G = 1: fixed steps
+    for i in range(settle_steps + walk_steps):
+        if i == settle_steps:
+            command[:, 0] = torch.tensor(speed_list, dtype=torch.float32).repeat_interleave(robots)
             env.set_fixed_commands(command, observe=False)  # seen from the next step, as on a robot
         with torch.no_grad():
             obs, rewards, _, _ = env.step(policy(obs))
-        t += env.step_dt
         falls.update(env.base_height.numpy(), env.termination_flags["flipped"].numpy())
-        if t > 0:
+        if i >= settle_steps:
             reward += rewards.numpy()
             vx.append(env.base_lin_vel[:, 0].numpy().copy())
             contacts.append(foot_contacts(env))
