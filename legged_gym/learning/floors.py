@@ -8,7 +8,11 @@ solver warm start, so the floor is the rollout's own physics. `record_matmuls` l
 piece of code runs (operator, operand shapes, strides and dtypes, as dispatched
 to ATen) and `replay_matmuls` times those products alone on fresh operands: the
 floor that no implementation of the same network, batch and precision can beat
-on this CPU.
+on this CPU. `elementwise_floor` times what the products leave: each hidden
+layer's ELU forward, and its backward with the bias gradient, as fused compiled
+kernels on fresh bf16 tensors. That work reads and writes every activation and
+is bound by memory bandwidth, not arithmetic; a CPU training step cannot fold
+it into the products.
 """
 
 import time
@@ -81,6 +85,47 @@ class RolloutPhysics:
         same = np.isclose(batch.state, end, rtol=1e-6, atol=1e-9).all(1).mean()
         batch.state[:] = now
         return seconds, float(same)
+
+
+def hidden_layers(module: torch.nn.Module) -> list[int]:
+    """Widths of the Linear layers an ELU follows, in `module` and its children."""
+    layers = [m for _, m in module.named_modules(remove_duplicate=False) if not list(m.children())]
+    return [a.out_features for a, b in zip(layers, layers[1:])
+            if isinstance(a, torch.nn.Linear) and isinstance(b, torch.nn.ELU)]
+
+
+def _elu_forward(z):
+    return torch.nn.functional.elu(z)
+
+
+def _elu_backward(grad, out):
+    """ELU's gradient from its output (as an in-place ELU is differentiated) and the bias gradient."""
+    g = torch.where(out > 0, grad, grad * (out.float() + 1).to(grad.dtype))
+    return g, g.float().sum(0)
+
+
+def elementwise_floor(work: list[tuple[int, list[int], int]], compiled: bool, dtype=torch.bfloat16,
+                      repeats: int = 3) -> float:
+    """Seconds of the hidden layers' ELU forward and backward alone, compiled or eager as the update
+    runs; `work` lists (rows, widths, steps): `steps` mini-batch steps of `rows` samples through hidden
+    layers of `widths`."""
+    forward, backward = ((torch.compile(_elu_forward, dynamic=True), torch.compile(_elu_backward, dynamic=True))
+                         if compiled else (_elu_forward, _elu_backward))
+    gen = torch.Generator().manual_seed(0)
+    tensors = {(rows, w): [torch.randn(rows, w, generator=gen).to(dtype) for _ in range(2)]
+               for rows, widths, _ in work for w in widths}
+    for z, grad in tensors.values():  # compile outside the timing
+        backward(grad, forward(z))
+    best = float("inf")
+    for _ in range(repeats):
+        start = time.perf_counter()
+        for rows, widths, steps in work:
+            for _ in range(steps):
+                for w in widths:
+                    z, grad = tensors[(rows, w)]
+                    backward(grad, forward(z))
+        best = min(best, time.perf_counter() - start)
+    return best
 
 
 class _Recorder(TorchDispatchMode):

@@ -48,6 +48,7 @@ def parse_args(argv=None):
     p.add_argument("--protocol_robots", type=int, default=64, help="robots per command in the protocol (0: skip it)")
     p.add_argument("--trials", type=int, default=32, help="robots per robustness condition (0: skip the suite)")
     p.add_argument("--report", default=str(REPORT), help="where the report goes (figures beside it)")
+    p.set_defaults(seed=1)
     return p.parse_args(argv)
 
 
@@ -182,10 +183,7 @@ def cpu_model() -> str:
 
 
 def main(argv=None) -> int:
-    args = parse_args(argv)
-    if args.seed is None:
-        args.seed = 1
-    start = time.perf_counter()
+    args, start = parse_args(argv), time.perf_counter()
     try:
         chosen = policies(args)
         run_folders = runs(args, chosen)

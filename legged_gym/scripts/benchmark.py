@@ -34,8 +34,8 @@ from mujoco import batch as mj_batch
 
 from legged_gym.envs import task_registry
 from legged_gym.learning.distributed import DistributedRunner, ranks_from_env, share_work
-from legged_gym.learning.floors import (RolloutPhysics, matmul_flops, record_matmuls, replay_matmuls,
-                                       time_iterations)
+from legged_gym.learning.floors import (RolloutPhysics, elementwise_floor, hidden_layers, matmul_flops,
+                                       record_matmuls, replay_matmuls, time_iterations)
 from legged_gym.utils.config import ConfigError, apply_overrides
 from legged_gym.utils.memory import retain_freed_memory
 
@@ -87,6 +87,16 @@ def _returns(alg, env) -> None:
         alg.compute_returns(env.get_observations())
 
 
+def update_work(alg, train_cfg, num_envs: int) -> list[tuple[int, list[int], int]]:
+    """(rows, hidden widths, steps) of the update's mini-batch steps: PPO's actor and critic, then the
+    estimator's regression."""
+    a, e = train_cfg.algorithm, train_cfg.estimator
+    samples = num_envs * train_cfg.runner.num_steps_per_env
+    ppo = hidden_layers(alg._raw_actor.mlp) + hidden_layers(alg._raw_critic.mlp)
+    return [(samples // a.num_mini_batches, ppo, a.num_learning_epochs * a.num_mini_batches),
+            (samples // e.num_mini_batches, hidden_layers(alg._raw_actor.estimator), e.num_epochs * e.num_mini_batches)]
+
+
 def learner_figures(env, train_cfg, iterations: int) -> dict:
     """One iteration of the task's training against its physics and matrix-product floors."""
     runner = DistributedRunner(env, train_cfg.to_rsl_rl(env.cfg.obs_scales.lin_vel), None, "cpu")
@@ -100,9 +110,11 @@ def learner_figures(env, train_cfg, iterations: int) -> dict:
     calls = record_matmuls(lambda: (_returns(alg, env), alg.update()))
     alg.actor, alg.critic = compiled
     gemm_floor = replay_matmuls(calls)
+    elementwise = elementwise_floor(update_work(alg, train_cfg, env.num_envs),
+                                    compiled=train_cfg.runner.torch_compile_mode is not None)
     return {"collection_s": collection, "physics_floor_s": physics_floor,
             "collection_ratio": collection / physics_floor, "update_s": update, "gemm_floor_s": gemm_floor,
-            "update_ratio": update / gemm_floor, "iteration_s": collection + update,
+            "update_ratio": update / gemm_floor, "elementwise_floor_s": elementwise, "iteration_s": collection + update,
             "threads": torch.get_num_threads(), "num_envs": env.num_envs,
             "gemm_tflops": matmul_flops(calls) / gemm_floor / 1e12, "substeps_per_rollout": substeps,
             "replay_match": replay_match}
@@ -132,7 +144,7 @@ def run_learner(args, env_overrides: list[str]) -> int:
         return 0
     f = learner_figures(env, train_cfg, args.iterations)
     print(f"terrain={env.cfg.terrain.mesh_type} G={env.G:.3f} substeps_per_rollout={f['substeps_per_rollout']:.0f} "
-          f"replay_match={f['replay_match']:.3f} "
+          f"replay_match={f['replay_match']:.3f} elementwise_floor_s={f['elementwise_floor_s']:.3f} "
           f"gemm_tflops={f['gemm_tflops']:.2f} mixed_precision={train_cfg.algorithm.use_mixed_precision} "
           f"compile={train_cfg.runner.torch_compile_mode}")
     keys = ("collection_s", "physics_floor_s", "collection_ratio", "update_s", "gemm_floor_s", "update_ratio",

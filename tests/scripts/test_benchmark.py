@@ -19,7 +19,9 @@ def test_learner_line_has_every_figure_and_floors_below_the_measured_times(capsy
     argv = [*TINY, "--learner", "--iterations", "1", "--set", "train.runner.torch_compile_mode=null",
             "--set", "train.runner.num_steps_per_env=4"]
     assert benchmark.main(argv) == 0
-    last = capsys.readouterr().out.strip().splitlines()[-1]
+    info, last = capsys.readouterr().out.strip().splitlines()[-2:]
+    match = re.search(rf"replay_match=({NUMBER}) elementwise_floor_s={NUMBER} ", info)
+    assert match and float(match.group(1)) >= 0.5, info  # the replay is the rollout's physics, resets aside
     keys = ["collection_s", "physics_floor_s", "collection_ratio", "update_s", "gemm_floor_s", "update_ratio",
             "iteration_s"]
     pattern = "learner: " + " ".join(f"{k}=({NUMBER})" for k in keys) + r" threads=(\d+) num_envs=16"
