@@ -4,7 +4,7 @@ import pytest
 import torch
 
 from legged_gym.sim.batch_sim import BatchSim, build_spec, compile_spec
-from legged_gym.sim.terrain import Terrain, TerrainCfg
+from legged_gym.sim.terrain import Terrain, TerrainCfg, bilinear
 from legged_gym import LEGGED_GYM_ROOT_DIR
 
 MJCF = f"{LEGGED_GYM_ROOT_DIR}/resources/robots/go2/go2.xml"
@@ -40,6 +40,14 @@ def test_height_lookup_matches_mujoco_heightfield():
     # MuJoCo splits each cell into two triangles; a bilinear patch differs by a fraction of the cell's relief
     assert np.abs(mujoco_h - ours).max() < 0.02
     assert np.corrcoef(mujoco_h, ours)[0, 1] > 0.99
+
+
+def test_height_lookup_is_the_bilinear_patch_and_clamps_at_the_edges():
+    terrain = Terrain(TerrainCfg(**SMALL), np.random.default_rng(4))
+    xy = torch.from_numpy(np.random.default_rng(5).uniform(-2.0, 30.0, (2, 64, 15))).float()  # some off the map
+    relief = float(terrain.heights.max() - terrain.heights.min())
+    expected = bilinear(terrain.heights, xy[0], xy[1], terrain.spacing)
+    assert (terrain.height_at(xy[0], xy[1]) - expected).abs().max() < 1e-4 * relief
 
 
 def test_spawn_origins_lie_on_tile_platforms():
