@@ -70,8 +70,8 @@ def gait_timelines(rows_by_policy: dict, path: Path, speeds, dt: float) -> None:
     """One robot's foot contacts per policy (rows) and speed (columns); dark: on the ground."""
     from legged_gym.evaluation.gait import FEET, debounce
     plt = _pyplot()
-    fig, axes = plt.subplots(len(rows_by_policy), len(speeds), figsize=(4 * len(speeds), 1.4 * len(rows_by_policy) + 0.6),
-                             squeeze=False)
+    size = (4 * len(speeds), 1.4 * len(rows_by_policy) + 0.6)
+    fig, axes = plt.subplots(len(rows_by_policy), len(speeds), figsize=size, squeeze=False)
     for i, (policy, rows) in enumerate(rows_by_policy.items()):
         for j, speed in enumerate(speeds):
             c = debounce(next(r for r in rows if r["speed"] == speed)["timeline"], dt, 0.02)[: int(round(3.0 / dt))]

@@ -1,18 +1,18 @@
-"""What one training iteration costs against what it must cost: rsl-rl's own timings and a matrix-product floor.
+"""What one training iteration costs against what it must cost: rsl-rl's own timings and its floors.
 
 `time_iterations` runs the runner's unmodified `learn` and keeps its collection
 and learning times per iteration. `RolloutPhysics` records the physics of the
 last rollout (the batch's state before it, each substep's controls) and replays
-it with nothing but `Batch.step()`: the same robots, models, contacts and
-solver warm start, so the floor is the rollout's own physics. `record_matmuls` lists every matrix product a
-piece of code runs (operator, operand shapes, strides and dtypes, as dispatched
-to ATen) and `replay_matmuls` times those products alone on fresh operands: the
-floor that no implementation of the same network, batch and precision can beat
-on this CPU. `elementwise_floor` times what the products leave: each hidden
-layer's ELU forward, and its backward with the bias gradient, as fused compiled
-kernels on fresh bf16 tensors. That work reads and writes every activation and
-is bound by memory bandwidth, not arithmetic; a CPU training step cannot fold
-it into the products.
+it with nothing but `Batch.step()`: the same robots, models, contacts and solver
+warm start, so the floor is the rollout's own physics. `record_matmuls` lists
+every matrix product a piece of code runs (operator, operand shapes, strides and
+dtypes, as dispatched to ATen) and `replay_matmuls` times those products alone
+on fresh operands: the floor that no implementation of the same network, batch
+and precision can beat on this CPU. `elementwise_floor` times what the products
+leave: each hidden layer's ELU forward, and its backward with the bias gradient,
+as fused compiled kernels on fresh bf16 tensors. That work reads and writes
+every activation and is bound by memory bandwidth, not arithmetic; a CPU
+training step cannot fold it into the products.
 """
 
 import time
@@ -47,7 +47,7 @@ def time_iterations(runner, warmup: int, measured: int, after_each=None) -> tupl
 
 
 class RolloutPhysics:
-    """Wraps a BatchSim's `step` to record each rollout's physics; `replay_seconds` times the last one.
+    """Wraps a BatchSim's `step` to record each rollout's physics; `replay` times the last one.
 
     Robots the env reset during the rollout are not reset in the replay (they go on from where they
     were with the controls meant for their new state), a few percent of the substeps at most."""

@@ -93,8 +93,8 @@ def measure(args, label: str, export: Path) -> dict:
 
     start, speeds = time.perf_counter(), ablation.speeds()
     env, policy = make(args.robots * len(speeds), ablation.STANDING)
-    out = {"walk": ablation.per_speed(ablation.walk(env, policy, speeds, args.robots, args.seconds), speeds, args.robots),
-           "dt": env.step_dt}
+    record = ablation.walk(env, policy, speeds, args.robots, args.seconds)
+    out = {"walk": ablation.per_speed(record, speeds, args.robots), "dt": env.step_dt}
     print(f"{label}: speed test and gait ({time.perf_counter() - start:.0f} s)", flush=True)
     if args.protocol_robots > 0:
         out["protocol"] = run_protocol(
@@ -110,8 +110,8 @@ def measure(args, label: str, export: Path) -> dict:
 
 def curve_milestones(curves: dict) -> list[str]:
     """When each run first stood (standing fraction 0.25, 0.5) and its reward at a few iterations."""
-    lines = ["| run | iterations | standing 0.25 at | standing 0.5 at | reward at 250 / 500 / 750 / 1000 | last reward |",
-             "|---|---|---|---|---|---|"]
+    lines = ["| run | iterations | standing 0.25 at | standing 0.5 at | reward at 250 / 500 / 750 / 1000 "
+             "| last reward |", "|---|---|---|---|---|---|"]
     for label, c in curves.items():
         its, stand = c.get("Metrics/standing_fraction", ([], []))
         r_its, reward = c.get("Train/mean_reward", ([], []))
@@ -126,8 +126,8 @@ def curve_milestones(curves: dict) -> list[str]:
 
 
 def walk_tables(results: dict) -> list[str]:
-    lines = ["| policy | speed [m/s] | reward over the walk (mean +- sd) | mean \\|vx - cmd\\| [m/s] | mean vx [m/s] | fell |",
-             "|---|---|---|---|---|---|"]
+    lines = ["| policy | speed [m/s] | reward over the walk (mean +- sd) | mean \\|vx - cmd\\| [m/s] "
+             "| mean vx [m/s] | fell |", "|---|---|---|---|---|---|"]
     for label, r in results.items():
         for row in (w for w in r["walk"] if w["speed"] in ablation.SPEED_TEST):
             lines.append(f"| {label} | {row['speed']:g} | {row['reward']:.1f} +- {row['reward_std']:.1f} | "
@@ -137,9 +137,10 @@ def walk_tables(results: dict) -> list[str]:
     for label, r in results.items():
         for row in (w for w in r["walk"] if w["speed"] in ablation.GAIT_SPEEDS):
             g = row["gait"]
-            cells = ("- | - | - | - | -" if g is None else
-                     f"{' / '.join(f'{d:.2f}' for d in g['duty'])} | {' / '.join(f'{s:.2f}' for s in g['diagonal_sync'])} | "
-                     f"{g['alternation']:.2f} | {g['duty_spread']:.2f} | {g['steps_per_s']:.1f}")
+            cells = "- | - | - | - | -" if g is None else (
+                f"{' / '.join(f'{d:.2f}' for d in g['duty'])} | "
+                f"{' / '.join(f'{s:.2f}' for s in g['diagonal_sync'])} | "
+                f"{g['alternation']:.2f} | {g['duty_spread']:.2f} | {g['steps_per_s']:.1f}")
             lines.append(f"| {label} | {row['speed']:g} | {cells} | {row['coherent']:.2f} | {row['fall']:.2f} |")
     return lines
 
@@ -158,7 +159,8 @@ def write_report(path: Path, results: dict, curves: dict, command: str, seconds:
              f"Command: `{command}`; run time {seconds / 60:.1f} min on a {platform.machine()} CPU machine "
              f"({cpu_model()}). Speed test and gait: robots start standing on flat ground at full capacity "
              f"(G = 1), settle 2 s, then walk straight at the speed for {walk_s:g} s; rewards are each task's own "
-             "reward summed over the walk. Gait figures after the first second of walking, over robots that did not fall.", ""]
+             "reward summed over the walk. Gait figures after the first second of walking, over robots that "
+             "did not fall.", ""]
     if curves:
         lines += ["## Training curves (the paper's Fig. 5a)", "", "![training curves](ablation_curves.png)", "",
                   *curve_milestones(curves), ""]
@@ -198,7 +200,8 @@ def main(argv=None) -> int:
         plot(curves, out.with_name("ablation_curves.png"), "training curves", CURVE_PANELS)
     rows = {label: r["walk"] for label, r in results.items()}
     figures.speed_test(rows, out.with_name("ablation_speed_test.png"), ablation.SPEED_TEST)
-    figures.gait_timelines(rows, out.with_name("ablation_gait.png"), ablation.GAIT_SPEEDS, next(iter(results.values()))["dt"])
+    dt = next(iter(results.values()))["dt"]
+    figures.gait_timelines(rows, out.with_name("ablation_gait.png"), ablation.GAIT_SPEEDS, dt)
     write_report(out, results, curves, "python legged_gym/scripts/ablation.py " + " ".join(argv or sys.argv[1:]),
                  time.perf_counter() - start, args.seconds)
     print("\n".join(walk_tables(results)))
