@@ -48,7 +48,7 @@ def walk(env, policy, speed_list: list[float], robots: int, seconds: float) -> d
             vx.append(env.base_lin_vel[:, 0].numpy().copy())
             contacts.append(foot_contacts(env))
     return {"reward": reward, "vx": np.stack(vx), "contacts": np.stack(contacts), "fallen": falls.fallen,
-            "command": command[:, 0].numpy(), "dt": env.step_dt}
+            "dt": env.step_dt}
 
 
 def per_speed(record: dict, speed_list: list[float], robots: int) -> list[dict]:

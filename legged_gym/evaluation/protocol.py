@@ -51,6 +51,11 @@ def rollout(env, policy, robots: int, seconds: float) -> dict:
 TERRAINS = (("flat", "plane"), ("rough", "heightfield"))
 
 
+def protocol_overrides(mesh_type: str) -> list[str]:
+    """The env of one terrain's rollout: that terrain, and no episode ending within it."""
+    return [f"terrain.mesh_type={mesh_type}", "env.episode_length_s=1000"]
+
+
 def run_protocol(make, robots: int, seconds: float) -> dict:
     """Both terrains' figures; `make(mesh_type)` returns (env, policy) with robots x len(COMMANDS) envs."""
     results = {}

@@ -23,7 +23,7 @@ from legged_gym import LEGGED_GYM_ROOT_DIR
 from legged_gym.evaluation import ablation, figures
 from legged_gym.evaluation.curves import has_events, plot, read_scalars
 from legged_gym.evaluation.policies import load_exported
-from legged_gym.evaluation.protocol import COMMANDS, report, run_protocol
+from legged_gym.evaluation.protocol import COMMANDS, protocol_overrides, report, run_protocol
 from legged_gym.evaluation.robustness import run_scenario
 from legged_gym.evaluation.scenarios import SCENARIOS
 from legged_gym.utils import cli
@@ -52,19 +52,9 @@ def parse_args(argv=None):
     return p.parse_args(argv)
 
 
-def labelled(pairs: list[str], what: str) -> dict:
-    out = {}
-    for pair in pairs:
-        label, sep, value = pair.partition("=")
-        if not sep or not label or not value:
-            raise ConfigError(f"{what} takes LABEL=PATH, got '{pair}'.")
-        out[label] = value
-    return out
-
-
 def policies(args) -> dict:
     """label -> export folder: the command line's, or the shipped ablation policies."""
-    chosen = {k: Path(v) for k, v in labelled(args.policy, "--policy").items()}
+    chosen = {k: Path(v) for k, v in cli.labelled(args.policy, "--policy").items()}
     if not chosen:
         chosen = {task: PRETRAINED_ROOT / task for task in TASKS}
     missing = [f"{label} ({path})" for label, path in chosen.items() if not (path / "deploy.json").is_file()]
@@ -76,7 +66,7 @@ def policies(args) -> dict:
 
 def runs(args, chosen: dict) -> dict:
     """label -> run folders with TensorBoard events: the command line's, or each policy's training/."""
-    given = {k: [Path(f) for f in v.split(",")] for k, v in labelled(args.run, "--run").items()}
+    given = {k: [Path(f) for f in v.split(",")] for k, v in cli.labelled(args.run, "--run").items()}
     if not given:
         given = {label: [path / "training"] for label, path in chosen.items() if has_events(path / "training")}
     empty = [str(f) for folders in given.values() for f in folders if not has_events(f)]
@@ -98,8 +88,7 @@ def measure(args, label: str, export: Path) -> dict:
     print(f"{label}: speed test and gait ({time.perf_counter() - start:.0f} s)", flush=True)
     if args.protocol_robots > 0:
         out["protocol"] = run_protocol(
-            lambda terrain: make(args.protocol_robots * len(COMMANDS), [f"terrain.mesh_type={terrain}",
-                                                                       "env.episode_length_s=1000"]),
+            lambda terrain: make(args.protocol_robots * len(COMMANDS), protocol_overrides(terrain)),
             args.protocol_robots, 10.0)
     if args.trials > 0:
         out["robustness"] = {name: run_scenario(SCENARIOS[name](), make, args.trials, args.seed) for name in SCENARIOS}

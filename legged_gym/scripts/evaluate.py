@@ -16,7 +16,7 @@ instead of its estimate: a diagnosis of actor against estimator, not the protoco
 import sys
 
 from legged_gym.evaluation.policies import add_policy_args, load_exported, load_policy, resolve_pretrained
-from legged_gym.evaluation.protocol import COMMANDS, report, run_protocol
+from legged_gym.evaluation.protocol import COMMANDS, protocol_overrides, report, run_protocol
 from legged_gym.utils.runs import LOG_ROOT
 from legged_gym.utils import cli
 from legged_gym.utils.config import ConfigError
@@ -24,7 +24,7 @@ from legged_gym.utils.config import ConfigError
 
 def make(args, terrain: str):
     args.num_envs = args.robots * len(COMMANDS)
-    overrides = [f"terrain.mesh_type={terrain}", "env.episode_length_s=1000"]
+    overrides = protocol_overrides(terrain)
     if args.policy:
         if args.true_velocity:
             raise ConfigError("--true_velocity needs a checkpoint (--load_run/--checkpoint): "

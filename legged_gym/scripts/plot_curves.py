@@ -15,16 +15,18 @@ import sys
 from pathlib import Path
 
 from legged_gym.evaluation.curves import PANELS, has_events, plot, read_scalars
+from legged_gym.utils import cli
+from legged_gym.utils.config import ConfigError
 
 
 def runs_by_label(args: list[str]) -> dict:
     """{label: [folders]}: labelled arguments each make a curve; unlabelled ones together make one."""
     labelled = [a for a in args if "=" in a]
     if labelled and len(labelled) != len(args):
-        raise ValueError("label every run (label=folder[,folder]) or none of them")
+        raise ConfigError("label every run (label=folder[,folder]) or none of them.")
     if not labelled:
         return {" + ".join(Path(a).name for a in args): [Path(a) for a in args]}
-    return {label: [Path(f) for f in folders.split(",")] for label, folders in (a.split("=", 1) for a in labelled)}
+    return {label: [Path(f) for f in folders.split(",")] for label, folders in cli.labelled(labelled, "a run").items()}
 
 
 def main(argv=None) -> int:
@@ -34,8 +36,8 @@ def main(argv=None) -> int:
     args = p.parse_args(argv)
     try:
         groups = runs_by_label(args.runs)
-    except ValueError as err:
-        print(f"error: {err}.", file=sys.stderr)
+    except ConfigError as err:
+        print(f"error: {err}", file=sys.stderr)
         return 2
     for run in (r for folders in groups.values() for r in folders):
         if not has_events(run):

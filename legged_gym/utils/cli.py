@@ -2,7 +2,7 @@
 
 import argparse
 
-from legged_gym.utils.config import apply_overrides
+from legged_gym.utils.config import ConfigError, apply_overrides
 from legged_gym.utils.task_registry import task_registry
 
 
@@ -40,6 +40,17 @@ def apply_args(args, env_cfg, train_cfg) -> None:
     train_sets = [s[len("train."):] for s in args.set if s.startswith("train.")]
     apply_overrides(env_cfg, [s for s in args.set if not s.startswith("train.")])
     apply_overrides(train_cfg, train_sets)
+
+
+def labelled(pairs: list[str], flag: str) -> dict[str, str]:
+    """{label: value} of `LABEL=VALUE` arguments; ConfigError naming `flag` on a malformed one."""
+    out = {}
+    for pair in pairs:
+        label, sep, value = pair.partition("=")
+        if not sep or not label or not value:
+            raise ConfigError(f"{flag} takes LABEL=PATH, got '{pair}'.")
+        out[label] = value
+    return out
 
 
 def parse_command(text: str) -> list[float]:
