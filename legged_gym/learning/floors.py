@@ -68,6 +68,11 @@ class RolloutPhysics:
         self.last = (self.start, self.controls, self.sim.batch.state.copy())
         self.start, self.controls = None, []
 
+    @property
+    def substeps(self) -> int:
+        """Substeps of the last rollout."""
+        return len(self.last[1])
+
     def replay(self) -> tuple[float, float]:
         """Seconds of `Batch.step()` alone for the last rollout's substeps from its start state, and the
         share of robots whose replay ended where the rollout did (those not reset on the way); the

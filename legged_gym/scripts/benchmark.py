@@ -18,7 +18,8 @@ line is machine-readable.
 compiling ones) against two floors measured in the same run: the last rollout's
 physics replayed with nothing but `Batch.step()` (its start state, its controls
 substep by substep), and the update's matrix products replayed alone at their
-shapes and precision. Under torchrun (`--num_envs` the total, shared
+shapes and precision; its first line adds the update's ELU work timed alone
+(`elementwise_floor_s`). Under torchrun (`--num_envs` the total, shared
 over the ranks) it prints, from rank 0, collection, the update's gradient
 all-reduce and the rest of the update, without the floors.
 """
@@ -102,7 +103,7 @@ def learner_figures(env, train_cfg, iterations: int) -> dict:
     runner = DistributedRunner(env, train_cfg.to_rsl_rl(env.cfg.obs_scales.lin_vel), None, "cpu")
     physics = RolloutPhysics(env.sim)
     collection, update, _ = time_iterations(runner, warmup=2, measured=iterations, after_each=physics.end_rollout)
-    (physics_floor, replay_match), substeps = physics.replay(), len(physics.last[1])
+    (physics_floor, replay_match), substeps = physics.replay(), physics.substeps
     alg = runner.alg
     compiled = alg.actor, alg.critic
     alg.actor, alg.critic = alg._raw_actor, alg._raw_critic  # the products as eager mode dispatches them
