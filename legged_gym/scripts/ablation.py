@@ -42,7 +42,7 @@ def parse_args(argv=None):
     p.add_argument("--policy", action="append", default=[], metavar="LABEL=EXPORT_DIR",
                    help="an exported policy (with deploy.json); default: the shipped ablation policies")
     p.add_argument("--run", action="append", default=[], metavar="LABEL=RUN[,RESUMED_RUN...]",
-                   help="training run folders for the curves; default: each shipped policy's training/")
+                   help="training run folders for a policy's curves; default: its export's training/")
     p.add_argument("--robots", type=int, default=32, help="robots per speed in the speed test and gait")
     p.add_argument("--seconds", type=float, default=10.0, help="seconds of walking per speed")
     p.add_argument("--protocol_robots", type=int, default=64, help="robots per command in the protocol (0: skip it)")
@@ -65,10 +65,11 @@ def policies(args) -> dict:
 
 
 def runs(args, chosen: dict) -> dict:
-    """label -> run folders with TensorBoard events: the command line's, or each policy's training/."""
+    """label -> run folders with TensorBoard events: the command line's, else the policy's training/."""
     given = {k: [Path(f) for f in v.split(",")] for k, v in cli.labelled(args.run, "--run").items()}
-    if not given:
-        given = {label: [path / "training"] for label, path in chosen.items() if has_events(path / "training")}
+    for label, path in chosen.items():
+        if label not in given and has_events(path / "training"):
+            given[label] = [path / "training"]
     empty = [str(f) for folders in given.values() for f in folders if not has_events(f)]
     if empty:
         raise ConfigError(f"No TensorBoard events in {', '.join(empty)}; pass run folders under logs/<experiment>/.")

@@ -7,7 +7,7 @@ from legged_gym.utils.runs import PRETRAINED_ROOT
 def test_the_report_has_each_policy_and_run(log_root, tmp_path, capsys):
     (run,) = (log_root / "go2_sata").iterdir()
     report = tmp_path / "report.md"
-    argv = ["--policy", f"a={PRETRAINED_ROOT / 'go2_sata'}", "--policy", f"b={PRETRAINED_ROOT / 'go2_sata_fast'}",
+    argv = ["--policy", f"a={PRETRAINED_ROOT / 'go2_sata'}", "--policy", f"b={PRETRAINED_ROOT / 'go2_sata_no_biomech'}",
             "--run", f"a={run}", "--robots", "1", "--seconds", "1.5", "--protocol_robots", "0", "--trials", "0",
             "--sim_threads", "1", "--report", str(report)]
     assert ablation.main(argv) == 0
@@ -15,6 +15,7 @@ def test_the_report_has_each_policy_and_run(log_root, tmp_path, capsys):
     for label in ("a", "b"):
         assert f"| {label} | 1.8 |" in text and f"| {label} | 0.5 |" in text
     assert "| a | 2 |" in text  # the run's curve milestones: two iterations
+    assert "| b | 1000 |" in text  # no --run for b: the curves of its export's training/ events
     for png in ("ablation_curves.png", "ablation_speed_test.png", "ablation_gait.png"):
         assert (tmp_path / png).stat().st_size > 5_000
 
