@@ -6,7 +6,8 @@ update unchanged, over `GatherOnceStorage` (the same mini-batches, gathered once
 per update and without the estimator's history). The networks' ELUs run in
 place, so that autograd keeps their outputs and differentiates from them (no
 exponential recomputed in the backward pass; the same function and gradient).
-With mixed precision on, the rollout's forward passes run under the same bf16
+Mixed precision is used only where the device has native bf16 (see
+precision.py). With it on, the rollout's forward passes run under the same bf16
 autocast as the update (a quarter of the collection's non-physics time in fp32),
 so the stored log-probabilities come from the precision that recomputes them.
 The checkpoint gains the estimator optimizer and the
@@ -26,6 +27,7 @@ from rsl_rl.utils.utils import reduce_gradients_in_buckets
 from legged_gym.learning.distributed import TrainingStopped
 
 from legged_gym.learning.estimator import regress, velocity_error
+from legged_gym.learning.precision import resolve_mixed_precision
 from legged_gym.learning.storage import GatherOnceStorage
 
 
@@ -33,6 +35,8 @@ class EstimatorPPO(PPO):
     def __init__(self, actor, critic, storage, estimator_learning_rate: float = 1e-3,
                  estimator_num_epochs: int = 1, estimator_num_mini_batches: int = 4,
                  estimator_target_group: str = "estimator_target", **kwargs):
+        kwargs["use_mixed_precision"] = resolve_mixed_precision(kwargs.get("use_mixed_precision", False),
+                                                                kwargs.get("device", "cpu"))
         super().__init__(actor, critic, storage, **kwargs)
         for module in chain(actor.modules(), critic.modules()):
             if isinstance(module, torch.nn.ELU):

@@ -112,11 +112,12 @@ def learner_figures(env, train_cfg, iterations: int) -> dict:
     alg.actor, alg.critic = compiled
     gemm_floor = replay_matmuls(calls)
     elementwise = elementwise_floor(update_work(alg, train_cfg, env.num_envs),
-                                    compiled=train_cfg.runner.torch_compile_mode is not None)
+                                    compiled=train_cfg.runner.torch_compile_mode is not None,
+                                    dtype=torch.bfloat16 if alg.use_mixed_precision else torch.float32)
     return {"collection_s": collection, "physics_floor_s": physics_floor,
             "collection_ratio": collection / physics_floor, "update_s": update, "gemm_floor_s": gemm_floor,
             "update_ratio": update / gemm_floor, "elementwise_floor_s": elementwise, "iteration_s": collection + update,
-            "threads": torch.get_num_threads(), "num_envs": env.num_envs,
+            "threads": torch.get_num_threads(), "num_envs": env.num_envs, "mixed_precision": alg.use_mixed_precision,
             "gemm_tflops": matmul_flops(calls) / gemm_floor / 1e12, "substeps_per_rollout": substeps,
             "replay_match": replay_match}
 
@@ -146,7 +147,7 @@ def run_learner(args, env_overrides: list[str]) -> int:
     f = learner_figures(env, train_cfg, args.iterations)
     print(f"terrain={env.cfg.terrain.mesh_type} G={env.G:.3f} substeps_per_rollout={f['substeps_per_rollout']:.0f} "
           f"replay_match={f['replay_match']:.3f} elementwise_floor_s={f['elementwise_floor_s']:.3f} "
-          f"gemm_tflops={f['gemm_tflops']:.2f} mixed_precision={train_cfg.algorithm.use_mixed_precision} "
+          f"gemm_tflops={f['gemm_tflops']:.2f} mixed_precision={f['mixed_precision']} "
           f"compile={train_cfg.runner.torch_compile_mode}")
     keys = ("collection_s", "physics_floor_s", "collection_ratio", "update_s", "gemm_floor_s", "update_ratio",
             "iteration_s")

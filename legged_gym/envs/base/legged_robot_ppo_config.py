@@ -46,7 +46,9 @@ class AlgorithmCfg:
     gamma: float = 0.99
     lam: float = 0.95
     max_grad_norm: float = 1.0
-    use_mixed_precision: bool = True  # bf16 autocast in the update: 2.1x faster learning than fp32 on this CPU
+    # bf16 autocast in the update: 2.1x faster learning than fp32 on an AMX-BF16 CPU; used only where the
+    # device has native bf16 (learning/precision.py), fp32 elsewhere
+    use_mixed_precision: bool = True
 
 
 @dataclass
