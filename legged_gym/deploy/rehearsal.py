@@ -1,5 +1,6 @@
 """The loopback rehearsal: go2_dds_sim.py and deploy_go2.py as two processes, the way a robot owner runs them."""
 
+import os
 import re
 import signal
 import subprocess
@@ -13,6 +14,19 @@ from legged_gym.deploy.sim2sim import rollout
 
 SCRIPTS = Path(LEGGED_GYM_ROOT_DIR) / "legged_gym" / "scripts"
 SIM_LEAD_S = 1.5  # the stand-in starts first; Ctrl-C ends it once deploy_go2 has exited
+
+
+def own_core(process: str):
+    """A `preexec_fn` that pins the stand-in ("sim") and the controller ("deploy") to different cores, as a
+    robot's motor boards and its computer are: sharing 2 cores, they preempted each other (16-46 of 1,400
+    ticks over 1.5x the period, and go2_sata fell or tripped the safety layer in 3 of 4 rehearsals at 1 m/s,
+    where one more 5 ms substep of latency makes it fall); pinned, 0-4 late ticks and 4 of 4 walked.
+    None (no pinning) on a single core or off Linux."""
+    cores = sorted(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else []
+    if len(cores) < 2:
+        return None
+    core = cores[-1] if process == "sim" else cores[0]
+    return lambda: os.sched_setaffinity(0, {core})
 
 
 @dataclass
@@ -38,12 +52,14 @@ def rehearse(export_dir: Path, command, seconds: float, fault=None, fault_at: fl
                 "--seconds", str(seconds + 120), "--command", cmd]
     if fault:
         sim_args += ["--fault", fault, "--fault_at", str(fault_at)]
-    sim = subprocess.Popen(sim_args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    sim = subprocess.Popen(sim_args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                           preexec_fn=own_core("sim"))
     try:
         time.sleep(SIM_LEAD_S)
         deploy = subprocess.run([sys.executable, str(SCRIPTS / "deploy_go2.py"), "--policy", str(export_dir),
                                  "--net", "lo", "--domain", str(domain), "--seconds", str(seconds), "--command", cmd,
-                                 *deploy_args], capture_output=True, text=True, timeout=seconds + 60)
+                                 *deploy_args], capture_output=True, text=True, timeout=seconds + 60,
+                                preexec_fn=own_core("deploy"))
         sim.send_signal(signal.SIGINT)
         sim_out, _ = sim.communicate(timeout=30)
     finally:

@@ -25,7 +25,6 @@ from rsl_rl.utils import resolve_optimizer
 from rsl_rl.utils.utils import reduce_gradients_in_buckets
 
 from legged_gym.learning.distributed import TrainingStopped
-
 from legged_gym.learning.estimator import regress, velocity_error
 from legged_gym.learning.precision import resolve_mixed_precision
 from legged_gym.learning.storage import GatherOnceStorage
