@@ -20,7 +20,8 @@ def native_bf16(device) -> bool:
 def resolve_mixed_precision(requested: bool, device) -> bool:
     """bf16 where it was asked for and the device computes it natively; fp32 otherwise, said once."""
     if requested and not native_bf16(device):
-        print(f"Mixed precision off: {torch.device(device)} has no native bf16 "
-              f"(CPU capability {torch.backends.cpu.get_cpu_capability()}), where fp32 is far faster.")
+        device = torch.device(device)
+        which = f"this CPU ({torch.backends.cpu.get_cpu_capability()})" if device.type == "cpu" else str(device)
+        print(f"Mixed precision off: {which} has no native bf16, and fp32 is far faster there.")
         return False
     return requested
