@@ -3,12 +3,16 @@
 
 Physics runs in real time at the scene's timestep, from the robot lying flat
 (hips +-0.1, thighs 1.45, calves -2.5 rad: SATA's start, and how README asks an
-owner to lay the robot down), or from the scene's `start` keyframe.
+owner to lay the robot down), or from the scene's `start` keyframe. The robot is
+held in that pose until the first `lowcmd`, as a training episode starts from
+it, so that every rehearsal starts alike however long deploy_go2 takes to come
+up (limp, the pose sinks 0.07 m and its joints move up to 0.7 rad over about
+4 s); `settle_s` first lets it lie limp for that long, as a robot laid down and left.
 A thread publishes `rt/lowstate` at 500 Hz (IMU orientation, gyroscope and
 accelerometer, and per motor q, dq and the torque applied). Every physics step
 applies the newest `lowcmd` per motor, tau + kp (q_cmd - q) + kd (dq_cmd - dq),
 clipped to the motor's range; a `lowcmd` with a wrong CRC is dropped, as the
-robot drops it, and before the first one the motors are limp.
+robot drops it.
 
 Faults, to exercise deploy_go2's safety layer, `fault_at` seconds after the first lowcmd:
 `stale` stops publishing, `tilt` rolls the base 75 degrees, `joint` holds the
@@ -43,13 +47,13 @@ def lying_pose(joint_names) -> np.ndarray:
 
 class DDSStandIn:
     def __init__(self, sdk, export_dir: Path, command, domain: int = 0, fault=None, fault_at: float = 2.0,
-                 lying: bool = True):
+                 lying: bool = True, settle_s: float = 0.0):
         self.sdk, self.fault, self.fault_at = sdk, fault, fault_at
         spec = load_spec(export_dir)
         names = spec["joint_names"]
         self.model = mujoco.MjModel.from_xml_path(str(Path(export_dir) / spec["scene"]))
         self.data = mujoco.MjData(self.model)
-        self._place_robot(spec, lying)
+        self._place_robot(spec, lying, settle_s)
         self.motors = sdk_motor_index(names)
         self.qadr = np.array([self.model.joint(n).qposadr[0] for n in names])
         self.dadr = np.array([self.model.joint(n).dofadr[0] for n in names])
@@ -67,12 +71,14 @@ class DDSStandIn:
         self.stop = threading.Event()
         self._open_channels(domain)
 
-    def _place_robot(self, spec: dict, lying: bool) -> None:
+    def _place_robot(self, spec: dict, lying: bool, settle_s: float) -> None:
         names = spec["joint_names"]
         if lying:
             self.data.qpos[:] = start_qpos(self.model, names, lying_pose(names))
         else:
             mujoco.mj_resetDataKeyframe(self.model, self.data, self.model.key(spec["start"]["keyframe"]).id)
+        for _ in range(int(round(settle_s / self.model.opt.timestep))):
+            mujoco.mj_step(self.model, self.data)
         mujoco.mj_forward(self.model, self.data)
 
     def _open_channels(self, domain: int) -> None:
@@ -147,7 +153,7 @@ class DDSStandIn:
             self.data.qpos[calf.qposadr[0]] = calf.range[0] - 0.6
 
     def run(self, seconds: float) -> Summary:
-        """Real-time physics for `seconds` (or until `stop`); the summary of what the robot did in torque mode
+        """Real-time physics from the first lowcmd, for `seconds` in all (or until `stop`); the summary of what the robot did in torque mode
         (its newest lowcmd younger than COMMANDED_S and not damping)."""
         dt = self.model.opt.timestep
         summary, falls = Summary(robots=1), FallDetector(1, dt)
@@ -160,7 +166,8 @@ class DDSStandIn:
                 self._inject()
                 self.tau = tau
                 self.data.ctrl[self.actuators] = tau
-                mujoco.mj_step(self.model, self.data)
+                if self.first_cmd_time is not None:
+                    mujoco.mj_step(self.model, self.data)
             if time.monotonic() - self.cmd_time < COMMANDED_S and not self.cmd_damping:
                 self._record(summary, falls, tau)
             k += 1

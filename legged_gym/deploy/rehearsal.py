@@ -5,7 +5,7 @@ import re
 import signal
 import subprocess
 import sys
-import time
+import threading
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -13,7 +13,7 @@ from legged_gym import LEGGED_GYM_ROOT_DIR
 from legged_gym.deploy.sim2sim import rollout
 
 SCRIPTS = Path(LEGGED_GYM_ROOT_DIR) / "legged_gym" / "scripts"
-SIM_LEAD_S = 1.5  # the stand-in starts first; Ctrl-C ends it once deploy_go2 has exited
+STAND_IN_START_S = 60.0  # [s] for go2_dds_sim.py's imports and channels on a busy core
 
 
 def own_core(process: str):
@@ -27,6 +27,26 @@ def own_core(process: str):
         return None
     core = cores[-1] if process == "sim" else cores[0]
     return lambda: os.sched_setaffinity(0, {core})
+
+
+def start_stand_in(args: list[str]) -> tuple[subprocess.Popen, str]:
+    """go2_dds_sim.py with `args` on its own core, once its channels are open (it says so in its first line),
+    and that line. A fixed head start was not enough on a busy machine: deploy_go2 gave up waiting for
+    lowstate before the stand-in had imported."""
+    sim = subprocess.Popen([sys.executable, str(SCRIPTS / "go2_dds_sim.py"), *args], stdout=subprocess.PIPE,
+                           stderr=subprocess.STDOUT, text=True, preexec_fn=own_core("sim"))
+    watchdog = threading.Timer(STAND_IN_START_S, sim.kill)
+    watchdog.start()
+    said = ""
+    try:
+        while not said.splitlines()[-1:] or not said.splitlines()[-1].startswith("go2_dds_sim:"):
+            line = sim.stdout.readline()
+            if not line:  # the stand-in exited, or the watchdog ended it
+                raise RuntimeError(f"go2_dds_sim.py did not start within {STAND_IN_START_S:.0f} s:\n{said}")
+            said += line
+    finally:
+        watchdog.cancel()
+    return sim, said
 
 
 @dataclass
@@ -48,20 +68,17 @@ class Rehearsal:
 def rehearse(export_dir: Path, command, seconds: float, fault=None, fault_at: float = 2.0, domain: int = 0,
              deploy_args=()) -> Rehearsal:
     cmd = ",".join(str(c) for c in command)
-    sim_args = [sys.executable, str(SCRIPTS / "go2_dds_sim.py"), "--policy", str(export_dir), "--domain", str(domain),
-                "--seconds", str(seconds + 120), "--command", cmd]
+    sim_args = ["--policy", str(export_dir), "--domain", str(domain), "--seconds", str(seconds + 120), "--command", cmd]
     if fault:
         sim_args += ["--fault", fault, "--fault_at", str(fault_at)]
-    sim = subprocess.Popen(sim_args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                           preexec_fn=own_core("sim"))
+    sim, first = start_stand_in(sim_args)
     try:
-        time.sleep(SIM_LEAD_S)
         deploy = subprocess.run([sys.executable, str(SCRIPTS / "deploy_go2.py"), "--policy", str(export_dir),
                                  "--net", "lo", "--domain", str(domain), "--seconds", str(seconds), "--command", cmd,
                                  *deploy_args], capture_output=True, text=True, timeout=seconds + 60,
                                 preexec_fn=own_core("deploy"))
-        sim.send_signal(signal.SIGINT)
-        sim_out, _ = sim.communicate(timeout=30)
+        sim.send_signal(signal.SIGINT)  # Ctrl-C ends the stand-in once deploy_go2 has exited
+        sim_out = first + sim.communicate(timeout=30)[0]
     finally:
         sim.kill()
     return Rehearsal(sim_out, deploy.stdout + deploy.stderr, deploy.returncode)

@@ -33,6 +33,9 @@ def main(argv=None) -> int:
                    help="the command deploy_go2 was given, for the tracking rows of the summary")
     p.add_argument("--start", choices=("lying", "keyframe"), default="lying",
                    help="lying flat (as on a real robot), or the scene's start keyframe (deploy_mujoco's start)")
+    p.add_argument("--settle_s", type=float, default=0.0,
+                   help="lie limp this long before the channels open (a robot laid down and left); default: "
+                        "held in the start pose until the first lowcmd, as training starts an episode")
     p.add_argument("--fault", choices=FAULTS)
     p.add_argument("--fault_at", type=float, default=2.0, help="[s] after the first lowcmd, when the fault starts")
     args = p.parse_args(argv)
@@ -40,7 +43,7 @@ def main(argv=None) -> int:
     try:
         export_dir = pretrained_policy_dir(args.pretrained) if args.pretrained else Path(args.policy)
         sim = DDSStandIn(import_sdk(), export_dir, args.command, args.domain, args.fault, args.fault_at,
-                         lying=args.start == "lying")
+                         lying=args.start == "lying", settle_s=args.settle_s)
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
@@ -48,7 +51,7 @@ def main(argv=None) -> int:
         signal.signal(sig, lambda *_: sim.stop.set())
     print(f"go2_dds_sim: {export_dir} on lo, domain {args.domain}", flush=True)
     summary = sim.run(args.seconds)
-    print(summary.table(internals=False))
+    print(summary.table(internals=False) if summary.cmd else "no lowcmd in torque mode: nothing to summarize")
     print(f"lowcmd: {sim.received} received ({sim.damping} in damping mode), {sim.dropped} dropped for a bad CRC; "
           f"lowstate: {sim.published} published, longest gap {sim.max_gap_s * 1e3:.1f} ms", flush=True)
     return 0

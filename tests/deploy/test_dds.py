@@ -12,8 +12,8 @@ import types
 import numpy as np
 import pytest
 
-from legged_gym.deploy.rehearsal import SCRIPTS, SIM_LEAD_S, own_core, rehearse
 from legged_gym.deploy import sim2sim
+from legged_gym.deploy.rehearsal import SCRIPTS, Rehearsal, own_core, rehearse, start_stand_in
 from legged_gym.deploy.unitree import import_sdk, lowcmd_crc, sdk_motor_index
 from legged_gym.utils.config import ConfigError
 from legged_gym.utils.runs import pretrained_policy_dir
@@ -36,6 +36,23 @@ def dds(sdk):
                            capture_output=True, text=True, timeout=60)
     if probe.returncode != 0:
         pytest.skip(f"DDS cannot start on lo: {(probe.stderr.strip().splitlines() or ['?'])[-1]}")
+
+
+def policy_tripped(deploy_out: str, expected: str = "") -> bool:
+    """Whether the safety layer damped the robot for a reason other than the one under test."""
+    trip = re.search(r"safety: damping mode at [\d.]+ s: (.*)", deploy_out)
+    return trip is not None and not (expected and expected in trip.group(1))
+
+
+def retried(attempt, expected: str = "", tries: int = 3) -> Rehearsal:
+    """`attempt()` (a rehearsal's output), again when the policy itself tripped the safety layer: about one
+    rehearsal in eight on a slow 2-core CPU, in its stand-up or walk (README, Deploy on a Go2). Wiring faults
+    (joint order, CRC, the observation) trip or fail on every try."""
+    for _ in range(tries):
+        run = attempt()
+        if not policy_tripped(run.deploy_out, expected):
+            break
+    return run
 
 
 def damping_commands(run) -> int:
@@ -65,7 +82,7 @@ def test_dds_lowcmd_crc_equals_the_sdks_own(sdk, monkeypatch):
 
 def test_dds_rehearsal_walks_and_agrees_with_deploy_mujoco(dds):
     # 0.5 m/s: at 1 m/s go2_sata trips the joint limits in some rehearsals on a slow 2-core CPU (README, Deploy)
-    run = rehearse(POLICY, [0.5, 0.0, 0.0], 6.0)
+    run = retried(lambda: rehearse(POLICY, [0.5, 0.0, 0.0], 6.0))
     assert run.deploy_rc == 0, run.deploy_out
     ticks = int(re.search(r"loop timing: (\d+) ticks at 200 Hz", run.deploy_out).group(1))
     assert "no trigger" in run.deploy_out and abs(ticks - 1400) <= 2  # 6 s of torque mode, 1 s of damping
@@ -83,31 +100,36 @@ def test_dds_rehearsal_walks_and_agrees_with_deploy_mujoco(dds):
 @pytest.mark.parametrize("fault, reason", [("stale", "stale lowstate"), ("tilt", "base tilted"),
                                            ("joint", "joint FL_calf_joint")])
 def test_dds_fault_puts_the_robot_in_damping_mode(dds, fault, reason):
-    run = rehearse(POLICY, [0.0, 0.0, 0.0], 4.0, fault=fault, fault_at=2.0)
+    run = retried(lambda: rehearse(POLICY, [0.0, 0.0, 0.0], 4.0, fault=fault, fault_at=2.0), expected=reason)
     assert run.deploy_rc == 3, run.deploy_out + run.sim_out
     assert "damping mode at 2." in run.deploy_out and reason in run.deploy_out, run.deploy_out
     if fault != "stale":  # damping from 2 s to the end of the 4 s run, and the 1 s after it
         assert damping_commands(run) > 400, run.sim_out
 
 
-def test_dds_ctrl_c_damps_then_exits_with_timing(dds):
-    sim = subprocess.Popen([sys.executable, str(SCRIPTS / "go2_dds_sim.py"), "--policy", str(POLICY), "--seconds", "60"],
-                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, preexec_fn=own_core("sim"))
+def ctrl_c_after(seconds: float) -> Rehearsal:
+    """deploy_go2 against the stand-in, Ctrl-C after `seconds`."""
+    sim, _ = start_stand_in(["--policy", str(POLICY), "--seconds", "60"])
     try:
-        time.sleep(SIM_LEAD_S)
         deploy = subprocess.Popen([sys.executable, str(SCRIPTS / "deploy_go2.py"), "--policy", str(POLICY),
                                    "--net", "lo", "--seconds", "60"], stdout=subprocess.PIPE,
                                   stderr=subprocess.STDOUT, text=True, preexec_fn=own_core("deploy"))
         deadline = time.monotonic() + 60
         first = deploy.stdout.readline()  # printed once the controller and DDS are up
         assert "go2_sata at 200 Hz on lo" in first and time.monotonic() < deadline
-        time.sleep(2.0)
+        time.sleep(seconds)
         deploy.send_signal(signal.SIGINT)
-        out = deploy.communicate(timeout=30)[0]
+        out = first + deploy.communicate(timeout=30)[0]
+        return Rehearsal(sim_out="", deploy_out=out, deploy_rc=deploy.returncode)
     finally:
         sim.kill()
-    assert deploy.returncode == 0, out
-    assert "safety: damping mode at" in out and "Ctrl-C" in out and "loop timing:" in out
+
+
+def test_dds_ctrl_c_damps_then_exits_with_timing(dds):
+    run = retried(lambda: ctrl_c_after(2.0), expected="Ctrl-C")
+    assert run.deploy_rc == 0, run.deploy_out
+    assert "safety: damping mode at" in run.deploy_out and "Ctrl-C" in run.deploy_out
+    assert "loop timing:" in run.deploy_out
 
 
 def test_rehearsal_puts_the_stand_in_and_the_controller_on_different_cores():
