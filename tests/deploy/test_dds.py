@@ -46,7 +46,7 @@ def policy_tripped(deploy_out: str, expected: str = "") -> bool:
 
 def retried(attempt, expected: str = "", tries: int = 3) -> Rehearsal:
     """`attempt()` (a rehearsal's output), again when the policy itself tripped the safety layer: about one
-    rehearsal in eight on a slow 2-core CPU, in its stand-up or walk (README, Deploy on a Go2). Wiring faults
+    rehearsal in six on a slow 2-core CPU, in its stand-up or walk (README, Deploy on a Go2). Wiring faults
     (joint order, CRC, the observation) trip or fail on every try."""
     for _ in range(tries):
         run = attempt()
