@@ -153,8 +153,8 @@ class DDSStandIn:
             self.data.qpos[calf.qposadr[0]] = calf.range[0] - 0.6
 
     def run(self, seconds: float) -> Summary:
-        """Real-time physics from the first lowcmd, for `seconds` in all (or until `stop`); the summary of what the robot did in torque mode
-        (its newest lowcmd younger than COMMANDED_S and not damping)."""
+        """Real-time physics once the first lowcmd has come, until `seconds` after the start (or `stop`); the
+        summary of what the robot did in torque mode (its newest lowcmd younger than COMMANDED_S, not damping)."""
         dt = self.model.opt.timestep
         summary, falls = Summary(robots=1), FallDetector(1, dt)
         publisher = threading.Thread(target=self._publish_loop, daemon=True)

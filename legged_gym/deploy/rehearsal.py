@@ -30,8 +30,8 @@ def own_core(process: str):
 
 
 def start_stand_in(args: list[str]) -> tuple[subprocess.Popen, str]:
-    """go2_dds_sim.py with `args` on its own core, once its channels are open (it says so in its first line),
-    and that line. A fixed head start was not enough on a busy machine: deploy_go2 gave up waiting for
+    """go2_dds_sim.py with `args` on its own core, once its channels are open (its line "go2_dds_sim: ..."),
+    and what it has said so far. A fixed head start was not enough on a busy machine: deploy_go2 gave up waiting for
     lowstate before the stand-in had imported."""
     sim = subprocess.Popen([sys.executable, str(SCRIPTS / "go2_dds_sim.py"), *args], stdout=subprocess.PIPE,
                            stderr=subprocess.STDOUT, text=True, preexec_fn=own_core("sim"))
