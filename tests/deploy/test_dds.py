@@ -39,9 +39,10 @@ def dds(sdk):
 
 
 def policy_tripped(deploy_out: str, expected: str = "") -> bool:
-    """Whether the safety layer damped the robot for a reason other than the one under test."""
-    trip = re.search(r"safety: damping mode at [\d.]+ s: (.*)", deploy_out)
-    return trip is not None and not (expected and expected in trip.group(1))
+    """Whether the safety layer damped the robot other than as the test expects (`expected`: a pattern of
+    "<time> s: <reason>", so that a tilt of the policy's own before the tilt fault counts as the policy's)."""
+    trip = re.search(r"safety: damping mode at ([\d.]+ s: .*)", deploy_out)
+    return trip is not None and not (expected and re.search(expected, trip.group(1)))
 
 
 def retried(attempt, expected: str = "", tries: int = 3) -> Rehearsal:
@@ -100,7 +101,8 @@ def test_dds_rehearsal_walks_and_agrees_with_deploy_mujoco(dds):
 @pytest.mark.parametrize("fault, reason", [("stale", "stale lowstate"), ("tilt", "base tilted"),
                                            ("joint", "joint FL_calf_joint")])
 def test_dds_fault_puts_the_robot_in_damping_mode(dds, fault, reason):
-    run = retried(lambda: rehearse(POLICY, [0.0, 0.0, 0.0], 4.0, fault=fault, fault_at=2.0), expected=reason)
+    run = retried(lambda: rehearse(POLICY, [0.0, 0.0, 0.0], 4.0, fault=fault, fault_at=2.0),
+                  expected=rf"^2\.\d+ s: {re.escape(reason)}")
     assert run.deploy_rc == 3, run.deploy_out + run.sim_out
     assert "damping mode at 2." in run.deploy_out and reason in run.deploy_out, run.deploy_out
     if fault != "stale":  # damping from 2 s to the end of the 4 s run, and the 1 s after it
