@@ -7,6 +7,7 @@ from legged_gym.evaluation import policies
 from legged_gym.evaluation.falls import STAND_HEIGHT
 from legged_gym.evaluation.summary import Summary
 from legged_gym.scripts import deploy_mujoco, evaluate, play
+from legged_gym.utils import runs
 from legged_gym.utils.runs import PRETRAINED_ROOT
 
 
@@ -61,7 +62,10 @@ def test_pretrained_with_a_run_is_a_clear_error(capsys):
     assert "drop --policy / --load_run" in capsys.readouterr().err
 
 
-def test_pretrained_for_a_task_without_one_is_a_clear_error(capsys):
+def test_pretrained_for_a_task_without_one_is_a_clear_error(capsys, monkeypatch, tmp_path):
+    (tmp_path / "go2_sata").mkdir()
+    (tmp_path / "go2_sata" / "deploy.json").write_text("{}")
+    monkeypatch.setattr(runs, "PRETRAINED_ROOT", tmp_path)  # every registered task ships one: pretend one does not
     assert evaluate.main(["--pretrained", "--task", "go2_sata_no_growth"]) == 2
     err = capsys.readouterr().err
     assert "No pretrained policy is shipped for task 'go2_sata_no_growth'" in err and "go2_sata" in err
