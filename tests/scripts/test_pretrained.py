@@ -65,7 +65,7 @@ def test_pretrained_with_a_run_is_a_clear_error(capsys):
 def test_pretrained_for_a_task_without_one_is_a_clear_error(capsys, monkeypatch, tmp_path):
     (tmp_path / "go2_sata").mkdir()
     (tmp_path / "go2_sata" / "deploy.json").write_text("{}")
-    monkeypatch.setattr(runs, "PRETRAINED_ROOT", tmp_path)  # every registered task ships one: pretend one does not
+    monkeypatch.setattr(runs, "PRETRAINED_ROOT", tmp_path)  # a task without a shipped policy, whichever ships
     assert evaluate.main(["--pretrained", "--task", "go2_sata_no_growth"]) == 2
     err = capsys.readouterr().err
     assert "No pretrained policy is shipped for task 'go2_sata_no_growth'" in err and "go2_sata" in err
