@@ -4,7 +4,7 @@ One batch per policy: `robots` robots per speed start standing on flat ground at
 deployment conditions (full capacity, G = 1), settle 2 s at a zero command, then
 walk straight at their speed for `seconds`. Per speed it reports the reward the
 task pays over the walk (its own reward terms and weights at G = 1, summed per
-robot), the mean |vx - command| over the walk, the share of robots that fell,
+robot, in total and term by term), the mean |vx - command| over the walk, the share of robots that fell,
 and, from the foot contacts after the first second of walking, the gait figures
 of `gait.py` averaged over the robots that did not fall, with the share whose gait is coherent.
 Training commands reach 1.5 m/s; 1.8 m/s is out of distribution.
@@ -28,12 +28,13 @@ def speeds() -> list[float]:
 
 
 def walk(env, policy, speed_list: list[float], robots: int, seconds: float) -> dict:
-    """Per-robot records of one batch (`robots` per speed): reward over the walk, vx and contacts per step."""
+    """Per-robot records of one batch (`robots` per speed): reward over the walk (total and per term), vx and
+    contacts per step."""
     n = env.num_envs
     command = torch.zeros(n, 3)
     obs = env.get_observations()
     falls = FallDetector(n, env.step_dt)
-    reward, vx, contacts = np.zeros(n), [], []
+    reward, vx, contacts, terms = np.zeros(n), [], [], {}
     env.set_fixed_commands(command, observe=False)
     settle_steps, walk_steps = round(SETTLE_S / env.step_dt), round(seconds / env.step_dt)  # G = 1: fixed steps
     for i in range(settle_steps + walk_steps):
@@ -45,10 +46,12 @@ def walk(env, policy, speed_list: list[float], robots: int, seconds: float) -> d
         falls.update(env.base_height.numpy(), env.termination_flags["flipped"].numpy())
         if i >= settle_steps:
             reward += rewards.numpy()
+            for name, term in env.reward_terms.items():
+                terms[name] = terms.get(name, 0.0) + term.numpy()
             vx.append(env.base_lin_vel[:, 0].numpy().copy())
             contacts.append(foot_contacts(env))
-    return {"reward": reward, "vx": np.stack(vx), "contacts": np.stack(contacts), "fallen": falls.fallen,
-            "dt": env.step_dt}
+    return {"reward": reward, "terms": terms, "vx": np.stack(vx), "contacts": np.stack(contacts),
+            "fallen": falls.fallen, "dt": env.step_dt}
 
 
 def per_speed(record: dict, speed_list: list[float], robots: int) -> list[dict]:
@@ -60,6 +63,7 @@ def per_speed(record: dict, speed_list: list[float], robots: int) -> list[dict]:
         gaits = [gait_figures(record["contacts"][skip:, r], record["dt"]) for r in upright]
         rows.append({"speed": speed, "reward": float(record["reward"][ids].mean()),
                      "reward_std": float(record["reward"][ids].std()),
+                     "terms": {name: float(t[ids].mean()) for name, t in record["terms"].items()},
                      "vx_err": float(np.abs(record["vx"][:, ids] - speed).mean()),
                      "vx": float(record["vx"][:, ids].mean()), "fall": float(record["fallen"][ids].mean()),
                      "gait": {k: np.mean([g[k] for g in gaits], 0).tolist() for k in gaits[0]} if gaits else None,

@@ -122,6 +122,7 @@ def walk_tables(results: dict) -> list[str]:
         for row in (w for w in r["walk"] if w["speed"] in ablation.SPEED_TEST):
             lines.append(f"| {label} | {row['speed']:g} | {row['reward']:.1f} +- {row['reward_std']:.1f} | "
                          f"{row['vx_err']:.3f} | {row['vx']:.3f} | {row['fall']:.2f} |")
+    lines += ["", *term_table(results)]
     lines += ["", "| policy | speed [m/s] | duty FL / FR / RL / RR | diagonal sync FL+RR / FR+RL | alternation | "
               "duty spread | steps/s | coherent | fell |", "|---|---|---|---|---|---|---|---|---|"]
     for label, r in results.items():
@@ -132,6 +133,17 @@ def walk_tables(results: dict) -> list[str]:
                 f"{' / '.join(f'{s:.2f}' for s in g['diagonal_sync'])} | "
                 f"{g['alternation']:.2f} | {g['duty_spread']:.2f} | {g['steps_per_s']:.1f}")
             lines.append(f"| {label} | {row['speed']:g} | {cells} | {row['coherent']:.2f} | {row['fall']:.2f} |")
+    return lines
+
+
+def term_table(results: dict) -> list[str]:
+    """The speed test's reward split by term (weighted, summed over the walk): what makes one total higher."""
+    names = list(dict.fromkeys(n for r in results.values() for w in r["walk"] for n in w["terms"]))
+    lines = ["| policy | speed [m/s] | " + " | ".join(names) + " |", "|---|---" + "|---" * len(names) + "|"]
+    for label, r in results.items():
+        for row in (w for w in r["walk"] if w["speed"] in ablation.SPEED_TEST):
+            cells = [f"{row['terms'][n]:.1f}" if n in row["terms"] else "-" for n in names]
+            lines.append(f"| {label} | {row['speed']:g} | " + " | ".join(cells) + " |")
     return lines
 
 

@@ -93,6 +93,8 @@ def test_weights_are_scaled_by_dt_and_summed(make_env):
     env.compute_reward()
     total = sum(terms[n] * env.reward_scales[n] for n in terms)
     assert env.rew_buf == pytest.approx(total)
+    for name in terms:  # each weighted term of the step is kept, for a breakdown of the total
+        assert env.reward_terms[name] == pytest.approx(terms[name] * env.reward_scales[name])
 
 
 def test_zero_weight_disables_a_term(make_env):

@@ -14,6 +14,7 @@ def test_the_report_has_each_policy_and_run(log_root, tmp_path, capsys):
     text = report.read_text()
     for label in ("a", "b"):
         assert f"| {label} | 1.8 |" in text and f"| {label} | 0.5 |" in text
+    assert "| policy | speed [m/s] | tracking_x |" in text  # the speed test's reward split by term
     assert "| a | 2 |" in text  # the run's curve milestones: two iterations
     assert "| b | 1000 |" in text  # no --run for b: the curves of its export's training/ events
     for png in ("ablation_curves.png", "ablation_speed_test.png", "ablation_gait.png"):

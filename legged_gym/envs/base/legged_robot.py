@@ -294,9 +294,12 @@ class LeggedRobot:
         self.reset_buf = flipped | beyond | self.diverged | self.time_out_buf
 
     def compute_reward(self) -> None:
+        """The weighted terms of this step (kept in `reward_terms`, before any clipping) and their sum."""
         self.rew_buf = torch.zeros(self.num_envs)
+        self.reward_terms = {}
         for name, fn in self.reward_functions.items():
             term = fn() * self.reward_scales[name]
+            self.reward_terms[name] = term
             self.rew_buf += term
             self.episode_sums[name] += term
         if self.cfg.rewards.only_positive:
