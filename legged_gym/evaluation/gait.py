@@ -10,6 +10,8 @@ component above 1 N). From a (steps, 4) contact timeline of one robot:
 - pair alternation: the share of time the two diagonals are in opposite states
   while the feet of each agree (a trot: high; a walk or a shuffle: low);
 - duty spread: the largest minus the smallest duty factor (asymmetry across legs);
+- three-leg support: the share of time exactly three feet are on the ground (a trot: near 0;
+  shifting the feet on three legs: near 1);
 - steps per second: touchdowns over all feet per second.
 Lifts and touches shorter than 20 ms are removed first (contact chatter).
 """
@@ -52,7 +54,7 @@ def gait_figures(contacts: np.ndarray, dt: float, min_phase_s: float = 0.02) -> 
     alternation = float((pairs_agree & (c[:, a1] != c[:, a2])).mean())
     touchdowns = (c[1:] & ~c[:-1]).sum()
     return {"duty": duty.tolist(), "diagonal_sync": sync, "alternation": alternation,
-            "duty_spread": float(duty.max() - duty.min()),
+            "duty_spread": float(duty.max() - duty.min()), "three_leg": float((c.sum(1) == 3).mean()),
             "steps_per_s": float(touchdowns / max((len(c) - 1) * dt, 1e-9))}
 
 

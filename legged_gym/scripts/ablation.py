@@ -124,14 +124,14 @@ def walk_tables(results: dict) -> list[str]:
                          f"{row['vx_err']:.3f} | {row['vx']:.3f} | {row['fall']:.2f} |")
     lines += ["", *term_table(results)]
     lines += ["", "| policy | speed [m/s] | duty FL / FR / RL / RR | diagonal sync FL+RR / FR+RL | alternation | "
-              "duty spread | steps/s | coherent | fell |", "|---|---|---|---|---|---|---|---|---|"]
+              "duty spread | 3-leg support | steps/s | coherent | fell |", "|---|---|---|---|---|---|---|---|---|---|"]
     for label, r in results.items():
         for row in (w for w in r["walk"] if w["speed"] in ablation.GAIT_SPEEDS):
             g = row["gait"]
-            cells = "- | - | - | - | -" if g is None else (
+            cells = "- | - | - | - | - | -" if g is None else (
                 f"{' / '.join(f'{d:.2f}' for d in g['duty'])} | "
                 f"{' / '.join(f'{s:.2f}' for s in g['diagonal_sync'])} | "
-                f"{g['alternation']:.2f} | {g['duty_spread']:.2f} | {g['steps_per_s']:.1f}")
+                f"{g['alternation']:.2f} | {g['duty_spread']:.2f} | {g['three_leg']:.2f} | {g['steps_per_s']:.1f}")
             lines.append(f"| {label} | {row['speed']:g} | {cells} | {row['coherent']:.2f} | {row['fall']:.2f} |")
     return lines
 

@@ -158,7 +158,8 @@ def report_gait(trace: dict, path: str, command) -> None:
     f = gait_figures(contacts, dt)
     print(f"gait: duty={','.join(f'{d:.2f}' for d in f['duty'])} diagonal_sync="
           f"{','.join(f'{s:.2f}' for s in f['diagonal_sync'])} alternation={f['alternation']:.2f} "
-          f"duty_spread={f['duty_spread']:.2f} steps_per_s={f['steps_per_s']:.2f} coherent={coherent(f)}")
+          f"duty_spread={f['duty_spread']:.2f} three_leg={f['three_leg']:.2f} steps_per_s={f['steps_per_s']:.2f} "
+          f"coherent={coherent(f)}")
     print(f"Gait: {path}")
 
 

@@ -28,13 +28,14 @@ def test_a_trot_has_half_duty_synchronous_diagonals_and_alternation():
     assert f["duty"] == pytest.approx([0.5] * 4, abs=0.01)
     assert f["diagonal_sync"] == pytest.approx([1.0, 1.0]) and f["alternation"] == pytest.approx(1.0)
     assert f["steps_per_s"] == pytest.approx(8.0, rel=0.05)  # 2 touchdowns per foot per second
+    assert f["three_leg"] == 0.0
     assert coherent(f)
 
 
 def test_a_three_leg_shuffle_is_not_coherent():
     f = gait_figures(shuffle(), DT)
     assert min(f["duty"]) == pytest.approx(0.6, abs=0.01) and max(f["duty"]) == pytest.approx(0.8, abs=0.01)
-    assert min(f["diagonal_sync"]) < 0.8 and f["alternation"] == 0.0
+    assert min(f["diagonal_sync"]) < 0.8 and f["alternation"] == 0.0 and f["three_leg"] == 1.0
     assert not coherent(f)
 
 
