@@ -98,16 +98,21 @@ def measure(args, label: str, export: Path) -> dict:
     return out
 
 
+STAND_HOLD = 20  # iterations a standing fraction must hold: a random policy at full torque throws bases up
+
+
 def curve_milestones(curves: dict) -> list[str]:
-    """When each run first stood (standing fraction 0.25, 0.5) and its reward at a few iterations."""
-    lines = ["| run | iterations | standing 0.25 at | standing 0.5 at | reward at 250 / 500 / 750 / 1000 "
+    """When each run stood (standing fraction 0.25, 0.5 held for STAND_HOLD iterations) and its reward at a
+    few iterations."""
+    lines = ["| run | iterations | standing 0.25 from | standing 0.5 from | reward at 250 / 500 / 750 / 1000 "
              "| last reward |", "|---|---|---|---|---|---|"]
     for label, c in curves.items():
         its, stand = c.get("Metrics/standing_fraction", ([], []))
         r_its, reward = c.get("Train/mean_reward", ([], []))
 
         def first(level):
-            return next((str(i) for i, s in zip(its, stand) if s >= level), "never")
+            held = (k for k in range(len(stand) - STAND_HOLD + 1) if min(stand[k:k + STAND_HOLD]) >= level)
+            return next((str(its[k]) for k in held), "never")
 
         at = [f"{reward[r_its.index(i)]:.1f}" if i in r_its else "-" for i in (250, 500, 750, 1000)]
         lines.append(f"| {label} | {r_its[-1] + 1 if r_its else 0} | {first(0.25)} | {first(0.5)} | {' / '.join(at)} | "
@@ -165,7 +170,8 @@ def write_report(path: Path, results: dict, curves: dict, command: str, seconds:
              "did not fall.", ""]
     if curves:
         lines += ["## Training curves (the paper's Fig. 5a)", "", "![training curves](ablation_curves.png)", "",
-                  *curve_milestones(curves), ""]
+                  *curve_milestones(curves), "", f"A standing fraction counts from the first iteration it holds "
+                  f"for {STAND_HOLD} iterations.", ""]
     lines += ["## Speed test (Fig. 5b) and gait (Fig. 4)", "", "![speed test](ablation_speed_test.png)", "",
               *walk_tables(results), "", "![foot contacts](ablation_gait.png)", ""]
     if all("robustness" in r for r in results.values()):

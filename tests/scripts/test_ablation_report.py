@@ -26,3 +26,11 @@ def test_a_policy_not_yet_exported_is_a_clear_error(tmp_path, capsys):
     assert "train and export it" in capsys.readouterr().err
     assert ablation.main(["--policy", "no_label"]) == 2
     assert "LABEL=PATH" in capsys.readouterr().err
+
+
+def test_a_run_stands_from_where_its_standing_fraction_holds_not_from_a_spike():
+    its = list(range(100))
+    stand = [0.4] + [0.0] * 49 + [0.3] * 10 + [0.6] * 40  # iteration 0: bases thrown up by a random policy
+    (_, _, row) = ablation.curve_milestones({"r": {"Metrics/standing_fraction": (its, stand),
+                                                   "Train/mean_reward": (its, [1.0] * 100)}})
+    assert row.startswith("| r | 100 | 50 | 60 |")
