@@ -4,9 +4,10 @@ One batch per policy: `robots` robots per speed start standing on flat ground at
 deployment conditions (full capacity, G = 1), settle 2 s at a zero command, then
 walk straight at their speed for `seconds`. Per speed it reports the reward the
 task pays over the walk (its own reward terms and weights at G = 1, summed per
-robot, in total and term by term), the mean |vx - command| over the walk, the share of robots that fell,
-and, from the foot contacts after the first second of walking, the gait figures
-of `gait.py` averaged over the robots that did not fall, with the share whose gait is coherent.
+robot, in total and term by term), the mean |vx - command| over the walk, the
+share of robots that fell, and, from the foot contacts after the first second of
+walking, the gait figures of `gait.py` averaged over the robots that did not
+fall, with the share whose gait is coherent.
 Training commands reach 1.5 m/s; 1.8 m/s is out of distribution.
 """
 
