@@ -115,5 +115,5 @@ def test_a_lost_rank_ends_the_job_with_a_clear_message_not_a_hang(tmp_path):
     finally:
         for r in ranks:
             r.kill()
-    assert ranks[0].returncode == 1 and "lost the other ranks" in out, out[-3000:]
+    assert ranks[0].returncode == 1 and "lost the other ranks" in out, f"rc {ranks[0].returncode}\n{out[-3000:]}"
     assert time.monotonic() - start < 60
