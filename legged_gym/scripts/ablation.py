@@ -9,9 +9,11 @@ tracking error, falls; the paper's Fig. 5b), the gait at 0.5, 1.0 and 1.5 m/s
 (duty factors, diagonal synchrony, alternation, a contact timeline; Fig. 4), the
 evaluation protocol's table and the robustness suite's success rates. Per run:
 the training curves from its TensorBoard events on shared panels (Fig. 5a).
-Policies default to the shipped exports of go2_sata, go2_sata_no_biomech and
-go2_sata_no_growth, runs to their `training/` folders. Everything runs at the
-fixed seed, so the report is the same on a rerun on the same machine.
+Policies default to the shipped exports of the ablation's three runs, all 1,000
+iterations at seed 1 (go2_sata_1000, go2_sata_no_biomech, go2_sata_no_growth),
+and the shipped go2_sata (2,100 iterations) for reference; runs default to their
+`training/` folders. Everything runs at the fixed seed, so the report is the same
+on a rerun on the same machine.
 """
 
 import platform
@@ -30,7 +32,10 @@ from legged_gym.utils import cli
 from legged_gym.utils.config import ConfigError
 from legged_gym.utils.runs import PRETRAINED_ROOT
 
-TASKS = ("go2_sata", "go2_sata_no_biomech", "go2_sata_no_growth")
+# label -> shipped export: the three runs of the ablation's budget (1,000 iterations, seed 1), and the shipped
+# go2_sata trained 2,100 iterations, for reference
+DEFAULT_POLICIES = {"go2_sata_1000": "go2_sata_1000", "go2_sata_no_biomech": "go2_sata_no_biomech",
+                    "go2_sata_no_growth": "go2_sata_no_growth", "go2_sata_2100": "go2_sata"}
 REPORT = Path(LEGGED_GYM_ROOT_DIR) / "docs" / "ablation" / "report.md"
 CURVE_PANELS = [("Train/mean_reward", "mean episode reward"), ("Growth/G", "growth G(t)"),
                 ("Metrics/standing_fraction", "fraction of robots standing (base > 0.2 m)"),
@@ -56,7 +61,7 @@ def policies(args) -> dict:
     """label -> export folder: the command line's, or the shipped ablation policies."""
     chosen = {k: Path(v) for k, v in cli.labelled(args.policy, "--policy").items()}
     if not chosen:
-        chosen = {task: PRETRAINED_ROOT / task for task in TASKS}
+        chosen = {label: PRETRAINED_ROOT / folder for label, folder in DEFAULT_POLICIES.items()}
     missing = [f"{label} ({path})" for label, path in chosen.items() if not (path / "deploy.json").is_file()]
     if missing:
         raise ConfigError(f"No exported policy for {', '.join(missing)}: train and export it (train.py, then "
