@@ -11,12 +11,14 @@ The policy's action `a` is a torque request. Per joint and per physics substep
 Each stage can be switched off for the paper's ablations. The Hill factor is
 unbounded above (a joint moving against its activation exceeds 1), so only the
 motor's own torque bound (its MJCF ctrlrange) clips tau; the clipped tau is what
-the motors get and what the policy observes.
+the policy observes, and what the motors get `latency` substeps later (`delay.py`).
 """
 
 from dataclasses import dataclass
 
 import torch
+
+from legged_gym.actuators.delay import Delay
 
 
 @dataclass
@@ -34,7 +36,8 @@ class BiomechanicalActuatorCfg:
 class BiomechanicalActuator:
     """Batched actuator state and equations, `(num_envs, num_joints)` torch tensors."""
 
-    def __init__(self, cfg: BiomechanicalActuatorCfg, num_envs: int, torque_bound: torch.Tensor, dt: float):
+    def __init__(self, cfg: BiomechanicalActuatorCfg, num_envs: int, torque_bound: torch.Tensor, dt: float,
+                 max_delay: int = 0):
         num_joints = torque_bound.shape[0]
         if num_joints % 3:
             raise ValueError(f"Expected hip, thigh, calf per leg; got {num_joints} joints.")
@@ -45,6 +48,7 @@ class BiomechanicalActuator:
         self.alpha = torch.zeros(num_envs, num_joints)  # activation alpha_t
         self.zeta = torch.zeros(num_envs, num_joints)  # fatigue zeta_t
         self.tau = torch.zeros(num_envs, num_joints)  # torque sent to the motors
+        self.delay = Delay(num_envs, num_joints, max_delay)  # the torque crosses the wire to the motors
 
     def reset(self, env_ids: torch.Tensor, zeta0: torch.Tensor) -> None:
         self.alpha[env_ids] = 0.0
@@ -53,8 +57,8 @@ class BiomechanicalActuator:
 
     def compute(self, action: torch.Tensor, q: torch.Tensor, qdot: torch.Tensor, tau_limit: float,
                 hold: torch.Tensor) -> torch.Tensor:
-        """One substep: torques for joint velocities `qdot` (positions `q` unused); `hold` (num_envs,) marks
-        lost actions."""
+        """One substep: the torques reaching the motors, computed from joint velocities `qdot` (positions `q`
+        unused) now or `delay` substeps ago; `hold` (num_envs,) marks lost actions."""
         cfg = self.cfg
         drive = action * (cfg.kappa / tau_limit)
         alpha_cur = torch.tanh(drive) if cfg.activation else drive
@@ -67,7 +71,7 @@ class BiomechanicalActuator:
         self.tau = torch.clamp(tau, -self.torque_bound, self.torque_bound)
         if cfg.fatigue:
             self.zeta = (self.zeta + self.tau.abs() * self.dt) * cfg.beta
-        return self.tau
+        return self.delay(self.tau)
 
     def torque_request(self, action: torch.Tensor) -> torch.Tensor:
         """The policy's request in torque units, kappa a (what the paper plots against tau)."""

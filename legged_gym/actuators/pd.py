@@ -6,13 +6,17 @@ substep, with the action held across the substeps of a policy step:
     q_target = q_default + action_scale * a
     tau      = clip(Kp (q_target - q) - Kd qdot, -bound, bound)
 
-`bound` is the motor's torque bound (its MJCF ctrlrange). The actuator is
-stateless: no activation, smoothing or fatigue (`zeta` stays 0).
+`bound` is the motor's torque bound (its MJCF ctrlrange). The PD law runs on
+the motor driver, as a Go2's does: with actuation latency the target crosses
+the wire `latency` substeps late (`delay.py`) and meets that instant's q and
+qdot. No activation, smoothing or fatigue (`zeta` stays 0).
 """
 
 from dataclasses import dataclass
 
 import torch
+
+from legged_gym.actuators.delay import Delay
 
 
 @dataclass
@@ -26,22 +30,24 @@ class PDActuator:
     """Batched PD law, `(num_envs, num_joints)` torch tensors; the interface of `BiomechanicalActuator`."""
 
     def __init__(self, cfg: PDActuatorCfg, num_envs: int, torque_bound: torch.Tensor, dt: float,
-                 default_dof_pos: torch.Tensor):
+                 default_dof_pos: torch.Tensor, max_delay: int = 0):
         self.cfg = cfg
         self.dt = dt
         self.torque_bound = torque_bound
         self.default_dof_pos = default_dof_pos
         self.zeta = torch.zeros(num_envs, torque_bound.shape[0])  # no fatigue: observed as zeros
         self.tau = torch.zeros(num_envs, torque_bound.shape[0])
+        self.delay = Delay(num_envs, torque_bound.shape[0], max_delay)  # zero action in flight: the default pose
 
     def reset(self, env_ids: torch.Tensor, zeta0: torch.Tensor) -> None:
         self.tau[env_ids] = 0.0
 
     def compute(self, action: torch.Tensor, q: torch.Tensor, qdot: torch.Tensor, tau_limit: float,
                 hold: torch.Tensor) -> torch.Tensor:
-        """One substep's torques; `tau_limit` and `hold` belong to the biomechanical model and are unused."""
+        """One substep's torques, toward the target sent `delay` substeps ago; `tau_limit` and `hold` belong to
+        the biomechanical model and are unused."""
         cfg = self.cfg
-        target = self.default_dof_pos + cfg.action_scale * action
+        target = self.default_dof_pos + cfg.action_scale * self.delay(action)
         tau = cfg.stiffness * (target - q) - cfg.damping * qdot
         self.tau = torch.clamp(tau, -self.torque_bound, self.torque_bound)
         return self.tau

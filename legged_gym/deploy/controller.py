@@ -33,6 +33,7 @@ class Controller:
         self.sim_dt = c["sim_dt"]
         self.substeps = max(int(round(1.0 / (c["policy_frequency"] * self.sim_dt))), 1)
         self.action_clip = c["action_clip"]
+        self.trained_latency_ms = tuple(c["latency"]["trained_ms"])
         self._warm_up()
         self.reset()
 

@@ -1,6 +1,6 @@
 """The policy's two inputs built from deploy.json alone, as a robot computes them every policy step.
 
-deploy.json (format_version 2) lists each observation and history entry with
+deploy.json (format_version 3) lists each observation and history entry with
 its `source`; this module maps a source to the quantity it names, scales it,
 concatenates the entries in order and clips the observation. The history
 keeps the newest frame last, starts as copies of the first frame, gets the
@@ -14,7 +14,7 @@ import numpy as np
 
 from legged_gym.utils.config import ConfigError
 
-FORMAT_VERSION = 2
+FORMAT_VERSION = 3  # 3: control.latency, the latency range the policy was trained with
 
 
 @dataclass

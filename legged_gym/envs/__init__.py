@@ -1,10 +1,10 @@
 """Registered tasks: go2_sata, the paper's two ablations, go2_sata_turning (not the paper), go2_sata_fast
-(the paper's method with its growth compressed 4x), go2_sata_fast_turning (both changes) and go2_position
-(the position-based baseline)."""
+(the paper's method with its growth compressed 4x), go2_sata_fast_turning (both changes), go2_sata_robot
+(that recipe trained under a real Go2's actuation latency) and go2_position (the position-based baseline)."""
 
 from dataclasses import dataclass, field
 
-from legged_gym.actuators import BiomechanicalActuatorCfg
+from legged_gym.actuators import BiomechanicalActuatorCfg, LatencyCfg
 from legged_gym.envs.base.legged_robot_config import CommandsCfg, RewardScalesCfg, RewardsCfg
 from legged_gym.envs.base.legged_robot_ppo_config import LeggedRobotPPOCfg
 from legged_gym.envs.go2.go2_position import Go2Position
@@ -56,10 +56,19 @@ class Go2SataFastTurningCfg(Go2SataTurningCfg):
     growth: GrowthCfg = field(default_factory=compressed_growth)
 
 
+@dataclass
+class Go2SataRobotCfg(Go2SataFastTurningCfg):
+    """go2_sata_fast_turning trained for a real Go2: each episode's torques reach the motors 0 to 25 ms
+    (0-5 substeps) after the state they were computed from. A policy trained with none falls at 15 ms
+    (issue 28); 25, not 20, so that 20 ms lies inside the trained range rather than at its edge."""
+    latency: LatencyCfg = field(default_factory=lambda: LatencyCfg(substeps=(0, 5)))
+
+
 task_registry.register("go2_sata", Go2Sata, Go2SataCfg, LeggedRobotPPOCfg)
 task_registry.register("go2_sata_no_biomech", Go2Sata, Go2SataNoBiomechCfg, LeggedRobotPPOCfg)
 task_registry.register("go2_sata_no_growth", Go2Sata, Go2SataNoGrowthCfg, LeggedRobotPPOCfg)
 task_registry.register("go2_sata_turning", Go2Sata, Go2SataTurningCfg, LeggedRobotPPOCfg)
 task_registry.register("go2_sata_fast", Go2Sata, Go2SataFastCfg, LeggedRobotPPOCfg)
 task_registry.register("go2_sata_fast_turning", Go2Sata, Go2SataFastTurningCfg, LeggedRobotPPOCfg)
+task_registry.register("go2_sata_robot", Go2Sata, Go2SataRobotCfg, LeggedRobotPPOCfg)
 task_registry.register("go2_position", Go2Position, Go2PositionCfg, LeggedRobotPPOCfg)

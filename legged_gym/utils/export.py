@@ -98,7 +98,7 @@ def _entries(names, scales: dict, sizes: dict) -> list[dict]:
 
 
 def deploy_spec(env, start_qpos: list[float]) -> dict:
-    """deploy.json: everything a robot-side implementation needs, with no guessing (format 2)."""
+    """deploy.json: everything a robot-side implementation needs, with no guessing (format 3)."""
     cfg = env.cfg
     s = cfg.obs_scales
     layout = list(env.OBS_LAYOUT[1:])  # v comes from the estimator
@@ -135,11 +135,19 @@ def deploy_spec(env, start_qpos: list[float]) -> dict:
             "action_clip": cfg.env.clip_actions,
             "timing": "each policy step: read the sensors, build observation and history, call the policy; then "
                       "every sim_dt, run the actuator on that instant's joint state with the action held",
+            "latency": latency_entry(env.latency_range, cfg.sim.dt),
         },
         "start": {"pose": "standing" if cfg.init_state.standing_fraction >= 1.0 else "lying",
                   "keyframe": "start", "qpos": start_qpos},
         "scene": "scene.xml",
     }
+
+
+def latency_entry(substeps: tuple[int, int], sim_dt: float) -> dict:
+    return {"trained_substeps": list(substeps), "trained_ms": [round(d * sim_dt * 1e3, 3) for d in substeps],
+            "meaning": "the actuation latency (sensor reading to torque at the motors, or to the PD target at the "
+                       "motor driver) the policy was trained with, drawn per episode from this range; [0, 0]: "
+                       "applied in the substep that read the sensors"}
 
 
 def start_qpos(model: mujoco.MjModel, joint_names, q_default) -> list[float]:

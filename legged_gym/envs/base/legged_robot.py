@@ -3,7 +3,8 @@
 `LeggedRobot` owns the step / reset / observation / reward plumbing. One policy
 step: the growth schedule picks 1 or 2 physics substeps; on each, the
 biomechanical actuator turns the held action into motor torques from the
-current joint velocities and the batch steps. Then the state is read back
+current joint velocities, which reach the motors after each robot's actuation
+latency (`latency.substeps`, drawn at its reset), and the batch steps. Then the state is read back
 (NaN-safe), commands and pushes are updated, terminations and rewards computed,
 finished environments reset, and observations built. Reward terms are the
 subclass's `_reward_<name>` methods, weighted by `cfg.rewards.scales` x dt.
@@ -60,8 +61,9 @@ class LeggedRobot:
         self.growth = Growth(cfg.growth, cfg.sim.dt)
         self._randomize_dynamics()
         self._init_buffers(model)
+        self.latency_range = self._latency_range(cfg.latency.substeps)
         self.actuator = make_actuator(cfg.actuator, self.num_envs, torch.from_numpy(self.sim.torque_bound).float(),
-                                      cfg.sim.dt, self.default_dof_pos)
+                                      cfg.sim.dt, self.default_dof_pos, self.latency_range[1])
         self._prepare_reward_functions()
         self.reset_idx(torch.arange(self.num_envs))
         self._refresh_state()
@@ -136,6 +138,13 @@ class LeggedRobot:
         link_dm = r.uniform(*dr.link_mass_range, (n, len(links)))
         self.friction = r.uniform(*dr.friction_range, n)
         self.sim.randomize(self.cfg.asset.base_body, self.added_mass, offset, links, link_dm, self.friction)
+
+    @staticmethod
+    def _latency_range(substeps) -> tuple[int, int]:
+        lo, hi = (int(d) for d in substeps)
+        if not 0 <= lo <= hi:
+            raise ConfigError(f"latency.substeps must be two whole numbers 0 <= lo <= hi, got {list(substeps)}.")
+        return lo, hi
 
     def _prepare_reward_functions(self) -> None:
         scales = dataclasses.asdict(self.cfg.rewards.scales)
@@ -329,6 +338,9 @@ class LeggedRobot:
         self.sim.reset(ids, qpos, np.zeros((n, self.sim.model.nv)))
         zeta0 = torch.rand(n, self.num_actions, generator=self.gen) * self.cfg.domain_rand.init_fatigue * self.G
         self.actuator.reset(env_ids, zeta0)
+        lo, hi = self.latency_range
+        if hi > 0:
+            self.actuator.delay.reset(env_ids, torch.randint(lo, hi + 1, (n,), generator=self.gen))
         self._resample_commands(env_ids)
         self.actions[env_ids] = 0.0
         self.last_dof_vel[env_ids] = 0.0

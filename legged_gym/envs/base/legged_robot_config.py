@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 from typing import Optional
 
 from legged_gym import LEGGED_GYM_ROOT_DIR
-from legged_gym.actuators import BiomechanicalActuatorCfg
+from legged_gym.actuators import BiomechanicalActuatorCfg, LatencyCfg
 from legged_gym.schedules import GrowthCfg
 from legged_gym.sim.terrain import TerrainCfg
 
@@ -151,6 +151,7 @@ class LeggedRobotCfg:
     asset: AssetCfg = field(default_factory=AssetCfg)
     init_state: InitStateCfg = field(default_factory=InitStateCfg)
     actuator: BiomechanicalActuatorCfg = field(default_factory=BiomechanicalActuatorCfg)
+    latency: LatencyCfg = field(default_factory=LatencyCfg)
     growth: GrowthCfg = field(default_factory=GrowthCfg)
     commands: CommandsCfg = field(default_factory=CommandsCfg)
     domain_rand: DomainRandCfg = field(default_factory=DomainRandCfg)

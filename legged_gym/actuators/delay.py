@@ -1,0 +1,49 @@
+"""Actuation latency: what the controller sends reaches the motors some physics substeps later, per robot.
+
+A real Go2 reads its state, computes and sends the command over DDS, and the
+motor driver applies it one or more 5 ms substeps after the reading; a policy
+trained with the command applied at once falls at 15 ms. `Delay` is a ring
+buffer over substeps: the value pushed at substep t comes out at t + d, with
+each robot's own d (resampled at its reset); before the first value a robot
+has pushed, it gets the fill (zeros: no torque, or the PD law's default pose).
+"""
+
+from dataclasses import dataclass
+
+import torch
+
+
+@dataclass
+class LatencyCfg:
+    # actuation latency d ~ U{lo..hi} physics substeps (5 ms each), per robot, drawn at every reset;
+    # (0, 0): the command reaches the motors in the substep that read the state (the paper's training)
+    substeps: tuple[int, int] = (0, 0)
+
+
+class Delay:
+    """`(num_envs, width)` values, each robot's `delay` substeps late; `delay` 0 passes them through unchanged."""
+
+    def __init__(self, num_envs: int, width: int, max_delay: int):
+        self.buffer = torch.zeros(max_delay + 1, num_envs, width)
+        self.delay = torch.zeros(num_envs, dtype=torch.long)
+        self.rows = torch.arange(num_envs)
+        self.head = 0
+
+    @property
+    def max_delay(self) -> int:
+        return self.buffer.shape[0] - 1
+
+    def reset(self, env_ids: torch.Tensor, delay: torch.Tensor) -> None:
+        """Robots `env_ids` start over with their new `delay` and nothing in flight."""
+        if (delay > self.max_delay).any() or (delay < 0).any():
+            raise ValueError(f"delays must lie in 0..{self.max_delay}, got {delay.tolist()}")
+        self.buffer[:, env_ids] = 0.0
+        self.delay[env_ids] = delay
+
+    def __call__(self, value: torch.Tensor) -> torch.Tensor:
+        """Push this substep's value; what reaches the motors now."""
+        if self.max_delay == 0:
+            return value
+        self.head = (self.head + 1) % self.buffer.shape[0]
+        self.buffer[self.head] = value
+        return self.buffer[(self.head - self.delay) % self.buffer.shape[0], self.rows]
