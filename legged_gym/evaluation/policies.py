@@ -6,16 +6,11 @@ from pathlib import Path
 from rsl_rl.runners import OnPolicyRunner
 
 from legged_gym.envs import task_registry
+from legged_gym.evaluation.conditions import DEPLOYMENT
 from legged_gym.utils import cli
 from legged_gym.utils.config import ConfigError, apply_overrides, load_yaml
 from legged_gym.utils.export import ExportedPolicy
 from legged_gym.utils.runs import find_checkpoint, load_checkpoint, pretrained_policy_dir, resolve_device
-
-DEPLOYMENT = ["growth.fixed_G=1.0", "domain_rand.push_robots=false", "domain_rand.action_loss_prob=0",
-              "domain_rand.obs_loss_prob=0", "noise.add_noise=false", "latency.substeps=[0,0]"]
-NOMINAL = ["domain_rand.added_mass_range=[0,0]", "domain_rand.com_offset_x=[0,0]", "domain_rand.com_offset_y=[0,0]",
-           "domain_rand.com_offset_z=[0,0]", "domain_rand.link_mass_range=[0,0]", "domain_rand.friction_range=[1,1]",
-           "domain_rand.init_fatigue=0", "init_state.joint_scale_range=[1,1]"]  # the robot of the export's scene.xml
 
 
 def add_policy_args(p) -> None:

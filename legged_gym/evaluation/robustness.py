@@ -7,9 +7,10 @@ scenario says otherwise, if it falls (flipped, or its base below 0.12 m for
 1 s), the task ends its episode (e.g. a joint held beyond its limit, the base
 touching the ground) or its simulation diverges or blows up unflagged (the base
 below the floor or faster than 10 m/s): a blow-up is a failure, never a success. The safety
-figures cover the phase: peak |tau| over the motor bound, peak |qdot| over the
-Go2's joint-velocity limits, peak mechanical power sum |tau qdot|, peak base
-acceleration and the share of robots that hit a hard joint limit.
+figures cover the phase: mean |tau|, peak |tau| over the motor bound, peak
+|qdot| over the Go2's joint-velocity limits, peak mechanical power sum
+|tau qdot|, peak base acceleration and the share of robots that hit a hard
+joint limit.
 """
 
 from dataclasses import dataclass
@@ -47,6 +48,7 @@ class SafetyMeter:
         self.lo, self.hi = env.dof_limits[:, 0] + LIMIT_HIT_RAD, env.dof_limits[:, 1] - LIMIT_HIT_RAD
         self.peaks = {k: torch.zeros(n) for k in ("tau_ratio", "qdot_ratio", "power_w", "base_acc")}
         self.limit_hit = torch.zeros(n, dtype=torch.bool)
+        self.tau_sum, self.steps = torch.zeros(n), torch.zeros(n)
         self.last_v = None
 
     def update(self, env, active: torch.Tensor) -> None:
@@ -61,10 +63,14 @@ class SafetyMeter:
                            ("power_w", (tau * qdot).abs().sum(1)), ("base_acc", torch.nan_to_num(acc))):
             self.peaks[key] = torch.where(active, torch.maximum(self.peaks[key], value), self.peaks[key])
         self.limit_hit |= active & ((env.dof_pos <= self.lo) | (env.dof_pos >= self.hi)).any(1)
+        self.tau_sum += torch.where(active, tau.abs().mean(1), 0.0)
+        self.steps += active.float()
 
     def figures(self, robots: np.ndarray) -> dict:
         out = {k: float(v.numpy()[robots].max()) for k, v in self.peaks.items()}
         out["limit_hits"] = float(self.limit_hit.numpy()[robots].mean())
+        steps = self.steps.numpy()[robots]
+        out["tau_mean"] = float(self.tau_sum.numpy()[robots].sum() / max(steps.sum(), 1.0))
         return out
 
 
@@ -141,13 +147,13 @@ def solver_settings(env) -> str:
 
 
 def table(results: dict[str, list[ConditionResult]]) -> str:
-    lines = [f"{'scenario':20}{'condition':22}{'success':>8}  {'key figure':24}{'tau/bound':>10}{'qdot/lim':>9}"
-             f"{'power W':>9}{'acc m/s2':>9}{'lim hits':>9}"]
+    lines = [f"{'scenario':20}{'condition':22}{'success':>8}  {'key figure':24}{'|tau|':>7}{'tau/bound':>10}"
+             f"{'qdot/lim':>9}{'power W':>9}{'acc m/s2':>9}{'lim hits':>9}"]
     for name, rows in results.items():
         for r in rows:
             s = r.safety
             lines.append(f"{name:20}{r.label:22}{r.success:>8.3f}  {f'{r.key}={r.value:.3f}':24}"
-                         f"{s['tau_ratio']:>10.2f}{s['qdot_ratio']:>9.2f}{s['power_w']:>9.0f}{s['base_acc']:>9.1f}"
+                         f"{s['tau_mean']:>7.2f}{s['tau_ratio']:>10.2f}{s['qdot_ratio']:>9.2f}{s['power_w']:>9.0f}{s['base_acc']:>9.1f}"
                          f"{s['limit_hits']:>9.2f}")
     return "\n".join(lines)
 

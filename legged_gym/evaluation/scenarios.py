@@ -16,6 +16,8 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
+from legged_gym.evaluation.conditions import NOMINAL, latency_overrides
+
 GRAVITY = 9.81
 
 
@@ -289,10 +291,43 @@ class Tunnel(Scenario):
         return ("lowest_inside_m", float(record["height"][inside].min()) if inside.any() else float("nan"))
 
 
+@dataclass
+class Latency(Scenario):
+    """Walking at 0.5 and 1.0 m/s on the nominal robot, every robot's torque (or PD target) reaching the
+    motors `ms` after the state it was computed from, as on a real Go2; success: no fall and mean
+    |vx - cmd| <= 0.2 m/s over the last 8 s."""
+    name = "latency"
+    latencies_ms: tuple[float, ...] = (0, 5, 10, 15, 20, 30)
+    speeds: tuple[float, ...] = (0.5, 1.0)
+    max_vx_err: float = 0.2
+    scored_s: float = 8.0
+    duration_s: float = 10.0
+
+    def conditions(self):
+        return [{"label": f"{ms:g} ms vx={vx}", "vx": vx, "overrides": [*NOMINAL, *latency_overrides(ms)]}
+                for ms in self.latencies_ms for vx in self.speeds]
+
+    def setup(self, env, condition, rng):
+        self.vx = np.asarray(condition["vx_per_robot"])
+
+    def commands(self, t, n):
+        return np.stack([self.vx, np.zeros(n), np.zeros(n)], 1)
+
+    def _scored_vx_err(self, record) -> np.ndarray:
+        steps = len(record["vx_err"])
+        return record["vx_err"][-round(steps * self.scored_s / self.duration_s):].mean(0)
+
+    def success(self, record):
+        return super().success(record) & (self._scored_vx_err(record) <= self.max_vx_err)
+
+    def key_figure(self, record):
+        return ("vx_err_last_8s", float(self._scored_vx_err(record).mean()))
+
+
 def _yaw(env) -> np.ndarray:
     w, x, y, z = env.base_quat.double().numpy().T
     return np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
 
 
 SCENARIOS = {s.name: s for s in (SingleLegFailure, SidePush, VerticalStomp, SoftTerrain, Tunnel, Slippery, LegSweep,
-                                  Payload, OodSpeed)}
+                                  Payload, OodSpeed, Latency)}

@@ -11,10 +11,16 @@ standing), time to stand up (base above 0.2 m; 10 s if never), mean |torque|.
 The last line is machine-readable; vx_err averages the four vx commands.
 `--true_velocity` (checkpoints only) feeds the actor the simulator's velocity
 instead of its estimate: a diagnosis of actor against estimator, not the protocol.
+`--latency_ms X` runs the protocol with every robot's torque (or PD target)
+reaching the motors X ms after the state it was computed from (a multiple of
+the 5 ms substep; default 0, as in training without latency); `--nominal` on the
+export's nominal robot (no added mass, friction 1, no pushes) instead of the
+randomized ones. The last line keeps its format under both.
 """
 
 import sys
 
+from legged_gym.evaluation.conditions import NOMINAL, latency_overrides
 from legged_gym.evaluation.policies import add_policy_args, load_exported, load_policy, resolve_pretrained
 from legged_gym.evaluation.protocol import COMMANDS, protocol_overrides, report, run_protocol
 from legged_gym.utils.runs import LOG_ROOT
@@ -24,7 +30,7 @@ from legged_gym.utils.config import ConfigError
 
 def make(args, terrain: str):
     args.num_envs = args.robots * len(COMMANDS)
-    overrides = protocol_overrides(terrain)
+    overrides = protocol_overrides(terrain) + latency_overrides(args.latency_ms) + (NOMINAL if args.nominal else [])
     if args.policy:
         if args.true_velocity:
             raise ConfigError("--true_velocity needs a checkpoint (--load_run/--checkpoint): "
@@ -41,6 +47,9 @@ def main(argv=None) -> int:
     p.add_argument("--seconds", type=float, default=10.0, help="seconds per command (protocol: 10)")
     p.add_argument("--true_velocity", action="store_true",
                    help="the actor sees the simulator's velocity, not its estimate (diagnosis, checkpoints only)")
+    p.add_argument("--latency_ms", type=float, default=0.0,
+                   help="every robot's actuation latency [ms], a multiple of 5 (default 0)")
+    p.add_argument("--nominal", action="store_true", help="the export's nominal robot instead of randomized ones")
     args = p.parse_args(argv)
     if args.seed is None:
         args.seed = 1
@@ -52,6 +61,8 @@ def main(argv=None) -> int:
         return 2
     if args.true_velocity:
         print("actor on the simulator's velocity (a diagnosis, not the protocol)")
+    if args.latency_ms or args.nominal:
+        print(f"conditions: latency {args.latency_ms:g} ms, {'nominal robot' if args.nominal else 'randomized robots'}")
     print(report(results))
     return 0
 

@@ -25,7 +25,8 @@ import torch
 
 from legged_gym.evaluation.falls import FallDetector
 from legged_gym.evaluation.gait import coherent, foot_contacts, gait_figures, plot_timeline
-from legged_gym.evaluation.policies import NOMINAL, add_policy_args, load_exported, load_policy, resolve_pretrained
+from legged_gym.evaluation.conditions import NOMINAL
+from legged_gym.evaluation.policies import add_policy_args, load_exported, load_policy, resolve_pretrained
 from legged_gym.evaluation.summary import Summary
 from legged_gym.utils import cli
 from legged_gym.utils.cli import parse_command

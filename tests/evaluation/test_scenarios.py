@@ -10,8 +10,8 @@ import torch
 from legged_gym.envs import task_registry
 from legged_gym.evaluation.robustness import STANDING, run_scenario, summary_line
 from legged_gym.evaluation.policies import load_exported
-from legged_gym.evaluation.scenarios import (SCENARIOS, OodSpeed, Payload, SidePush, SingleLegFailure, Slippery,
-                                             SoftTerrain, Tunnel, VerticalStomp, robot_mass)
+from legged_gym.evaluation.scenarios import (SCENARIOS, Latency, OodSpeed, Payload, SidePush, SingleLegFailure,
+                                             Slippery, SoftTerrain, Tunnel, VerticalStomp, robot_mass)
 from legged_gym.utils.runs import pretrained_policy_dir
 
 
@@ -171,6 +171,41 @@ def test_all_writes_the_report_and_its_figures(tmp_path, monkeypatch):
     assert "| go2_sata |" in text and "| go2_sata_turning |" in text and "solver: NEWTON" in text
     for figure in ("robustness_single_leg_failure.png", "robustness_side_push.png"):
         assert (tmp_path / figure).stat().st_size > 5_000 and figure in text
+
+
+def test_latency_delays_every_robot_alike_on_the_nominal_robot_and_scores_the_last_8_s():
+    conditions = Latency().conditions()
+    assert [c["label"] for c in conditions[:2]] == ["0 ms vx=0.5", "0 ms vx=1.0"] and len(conditions) == 12
+    env = make_env(*conditions[8]["overrides"], num_envs=2)  # 20 ms
+    assert env.actuator.delay.delay.tolist() == [4, 4] and env.added_mass.tolist() == [0.0, 0.0]
+    assert env.friction.tolist() == [1.0, 1.0]
+    steps, scenario = 100, Latency()
+    record = {"fallen": np.zeros(2, bool), "ended": np.zeros(2, bool), "vx_err": np.zeros((steps, 2))}
+    record["vx_err"][:20, 0] = 5.0  # off before the scored 8 s of 10: still a success
+    record["vx_err"][20:, 1] = 0.25
+    assert scenario.success(record).tolist() == [True, False]
+
+
+def test_all_writes_a_latency_table_with_a_column_per_policy(tmp_path, monkeypatch):
+    from legged_gym.scripts import robustness
+
+    def latency():
+        scenario = quick(Latency)()
+        scenario.latencies_ms = (0, 20)
+        return scenario
+    report, shipped = tmp_path / "latency.md", tmp_path / "policies"
+    for name in ("go2_position", "go2_sata"):  # two of the shipped policies, one per actuator
+        (shipped / name).mkdir(parents=True)
+        (shipped / name / "deploy.json").symlink_to(pretrained_policy_dir(name) / "deploy.json")
+        for f in ("policy.pt", "scene.xml"):
+            (shipped / name / f).symlink_to(pretrained_policy_dir(name) / f)
+    monkeypatch.setattr(robustness, "PRETRAINED_ROOT", shipped)
+    monkeypatch.setattr(robustness, "SCENARIOS", {"latency": latency})
+    assert robustness.main(["--all", "--scenarios", "latency", "--trials", "1", "--sim_threads", "1",
+                            "--report", str(report)]) == 0
+    text = report.read_text()
+    assert "### Latency: peak \\|tau\\| / motor bound" in text and "| 20 ms vx=1.0 |" in text
+    assert "go2_sata (trained 0-0 ms)" in text and "go2_position (trained 0-0 ms)" in text
 
 
 def quick(cls):

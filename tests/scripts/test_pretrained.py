@@ -4,6 +4,7 @@ import pytest
 
 from legged_gym.deploy import sim2sim
 from legged_gym.evaluation import policies
+from legged_gym.evaluation.conditions import NOMINAL
 from legged_gym.evaluation.falls import STAND_HEIGHT
 from legged_gym.evaluation.summary import Summary
 from legged_gym.scripts import deploy_mujoco, evaluate, play
@@ -72,7 +73,7 @@ def test_pretrained_for_a_task_without_one_is_a_clear_error(capsys, monkeypatch,
 
 
 def test_deploy_loop_agrees_with_play_on_the_nominal_robot():
-    _, played = play_shipped(1, policies.NOMINAL)
+    _, played = play_shipped(1, NOMINAL)
     deployed = sim2sim.rollout(PRETRAINED_ROOT / "go2_sata", [1.0, 0.0, 0.0], played.seconds)
     a, b = played.figures(), deployed.figures()
     assert abs(a["vel"][0] - b["vel"][0]) <= 0.1 * abs(a["vel"][0])
@@ -82,3 +83,21 @@ def test_deploy_loop_agrees_with_play_on_the_nominal_robot():
 def test_deploy_loop_runs_the_shipped_policy(capsys):
     assert deploy_mujoco.main(["--pretrained", "--seconds", "0.5"]) == 0
     assert "estimator error" in capsys.readouterr().out
+
+
+def test_evaluate_under_latency_and_on_the_nominal_robot_keeps_its_last_line(capsys, monkeypatch):
+    built = []
+    run_protocol = evaluate.run_protocol
+
+    def recording(make, robots, seconds):
+        return run_protocol(lambda terrain: built.append(make(terrain)) or built[-1], robots, seconds)
+    monkeypatch.setattr(evaluate, "run_protocol", recording)
+    argv = ["--pretrained", "--robots", "1", "--seconds", "0.2", "--sim_threads", "1"]
+    assert evaluate.main([*argv, "--latency_ms", "20", "--nominal"]) == 0
+    out = capsys.readouterr().out.strip().splitlines()
+    assert out[-1].startswith("eval: flat_vx_err=") and "conditions: latency 20 ms, nominal robot" in out
+    env = built[0][0]
+    assert env.actuator.delay.delay.unique().tolist() == [4] and (env.added_mass == 0).all()
+    assert (env.friction == 1).all() and not env.cfg.domain_rand.push_robots
+    assert evaluate.main([*argv, "--latency_ms", "7"]) == 2
+    assert "not a whole number of 5 ms physics substeps" in capsys.readouterr().err

@@ -1,0 +1,28 @@
+"""The conditions a policy is evaluated at, as config overrides: deployment, the nominal robot, a fixed latency."""
+
+from legged_gym.envs.base.legged_robot_config import SimCfg
+from legged_gym.utils.config import ConfigError
+
+# full capacity, nothing random but the robot itself, and the command applied at once (issue 28's latency
+# is an explicit condition, `latency_overrides`)
+DEPLOYMENT = ["growth.fixed_G=1.0", "domain_rand.push_robots=false", "domain_rand.action_loss_prob=0",
+              "domain_rand.obs_loss_prob=0", "noise.add_noise=false", "latency.substeps=[0,0]"]
+# the robot of the export's scene.xml: Unitree's masses, friction 1, no fatigue, the exact reset pose
+NOMINAL = ["domain_rand.added_mass_range=[0,0]", "domain_rand.com_offset_x=[0,0]", "domain_rand.com_offset_y=[0,0]",
+           "domain_rand.com_offset_z=[0,0]", "domain_rand.link_mass_range=[0,0]", "domain_rand.friction_range=[1,1]",
+           "domain_rand.init_fatigue=0", "init_state.joint_scale_range=[1,1]"]
+
+
+def latency_substeps(ms: float, sim_dt: float = SimCfg.dt) -> int:
+    """A latency in ms as whole physics substeps; ConfigError if it is not a multiple of the substep."""
+    substeps = round(ms / (sim_dt * 1e3))
+    if ms < 0 or abs(substeps * sim_dt * 1e3 - ms) > 1e-6:
+        raise ConfigError(f"latency {ms:g} ms is not a whole number of {sim_dt * 1e3:g} ms physics substeps "
+                          f"(0, {sim_dt * 1e3:g}, {2 * sim_dt * 1e3:g}, ...).")
+    return substeps
+
+
+def latency_overrides(ms: float) -> list[str]:
+    """Every robot's torque (or PD target) reaches the motors `ms` after the state it was computed from."""
+    d = latency_substeps(ms)
+    return [f"latency.substeps=[{d},{d}]"]
