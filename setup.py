@@ -19,6 +19,7 @@ setup(
         "imageio",  # play.py --video
         "imageio-ffmpeg",  # its MP4 encoder, a bundled ffmpeg binary
         "matplotlib",  # play.py --plot
+        "tqdm",  # progress bars on the long commands (evaluate, robustness, ablation, fit_estimator, videos)
     ],
     extras_require={
         "test": ["pytest"],

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import torch
 
 from legged_gym.actuators.delay import Delay
+from legged_gym.robots.go2 import QDOT_LIMIT
 
 
 @dataclass
@@ -26,7 +27,7 @@ class BiomechanicalActuatorCfg:
     kappa: float = 5.0  # action scale (release: action_scale)
     gamma: float = 0.6  # smoothing ("hysteresis") of the activation
     beta: float = 0.9  # fatigue decay per substep
-    qdot_limit: tuple[float, float, float] = (30.1, 30.1, 20.07)  # hip, thigh, calf [rad/s]
+    qdot_limit: tuple[float, float, float] = QDOT_LIMIT  # hip, thigh, calf [rad/s]
     activation: bool = True  # tanh saturation; off: alpha = a * kappa / tau_limit
     smoothing: bool = True  # off: alpha_t = alpha_cur
     hill: bool = True  # off: tau = tau_limit * alpha

@@ -13,6 +13,7 @@ Training commands reach 1.5 m/s; 1.8 m/s is out of distribution.
 
 import numpy as np
 import torch
+from tqdm import tqdm
 
 from legged_gym.evaluation.falls import FallDetector
 from legged_gym.evaluation.gait import coherent, foot_contacts, gait_figures
@@ -38,7 +39,7 @@ def walk(env, policy, speed_list: list[float], robots: int, seconds: float) -> d
     reward, vx, contacts, terms = np.zeros(n), [], [], {}
     env.set_fixed_commands(command, observe=False)
     settle_steps, walk_steps = round(SETTLE_S / env.step_dt), round(seconds / env.step_dt)  # G = 1: fixed steps
-    for i in range(settle_steps + walk_steps):
+    for i in tqdm(range(settle_steps + walk_steps), desc=f"walk, {n} robots", unit="step", disable=None, leave=False):
         if i == settle_steps:
             command[:, 0] = torch.tensor(speed_list, dtype=torch.float32).repeat_interleave(robots)
             env.set_fixed_commands(command, observe=False)  # seen from the next step, as on a robot

@@ -18,7 +18,8 @@ Lifts and touches shorter than 20 ms are removed first (contact chatter).
 
 import numpy as np
 
-FEET = ("FL_foot", "FR_foot", "RL_foot", "RR_foot")
+from legged_gym.robots.go2 import FEET
+
 DIAGONALS = ((0, 3), (1, 2))  # FL+RR, FR+RL in FEET order
 CONTACT_N = 1.0
 

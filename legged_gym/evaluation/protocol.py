@@ -13,6 +13,7 @@ import numpy as np
 import torch
 
 from legged_gym.evaluation.falls import STAND_HEIGHT, FallDetector
+from legged_gym.utils.progress import progress
 
 COMMANDS = [(0.0, 0, 0), (0.5, 0, 0), (1.0, 0, 0), (1.5, 0, 0), (0, -0.3, 0), (0, 0.3, 0), (0, 0, -1.0), (0, 0, 1.0)]
 SCORED_FRACTION = 0.8  # tracking is scored over the last 8 s of 10
@@ -27,6 +28,7 @@ def rollout(env, policy, robots: int, seconds: float) -> dict:
     stand_time = np.full(env.num_envs, seconds)
     err_sum, err_n, torque_sum, steps = np.zeros(env.num_envs), 0, np.zeros(env.num_envs), 0
     axis = np.argmax(np.abs(np.array(COMMANDS)), 1).repeat(robots)  # the zero command scores vx
+    bar = progress(seconds, f"{env.cfg.terrain.mesh_type}, {env.num_envs} robots")
     while t < seconds - 1e-9:
         with torch.no_grad():
             obs, _, _, _ = env.step(policy(obs))
@@ -41,6 +43,8 @@ def rollout(env, policy, robots: int, seconds: float) -> dict:
             err_n += 1
         torque_sum += env.actuator.tau.abs().mean(1).numpy()
         steps += 1
+        bar.update(env.step_dt)
+    bar.close()
     def per(x):
         return x.reshape(len(COMMANDS), robots).mean(1)
 

@@ -19,8 +19,9 @@ import mujoco
 import numpy as np
 import torch
 
-from legged_gym.actuators import BiomechanicalActuatorCfg
 from legged_gym.evaluation.falls import FallDetector
+from legged_gym.robots.go2 import QDOT_LIMIT
+from legged_gym.utils.progress import progress
 
 STANDING = ["terrain.mesh_type=plane", "init_state.standing_fraction=1.0", "init_state.joint_scale_range=[1,1]",
             "env.episode_length_s=1000"]
@@ -44,7 +45,7 @@ class SafetyMeter:
     def __init__(self, env):
         n = env.num_envs
         self.bound = torch.from_numpy(env.sim.torque_bound).float()
-        self.qdot_limit = torch.tensor(BiomechanicalActuatorCfg().qdot_limit).repeat(env.num_actions // 3)
+        self.qdot_limit = torch.tensor(QDOT_LIMIT).repeat(env.num_actions // 3)
         self.lo, self.hi = env.dof_limits[:, 0] + LIMIT_HIT_RAD, env.dof_limits[:, 1] - LIMIT_HIT_RAD
         self.peaks = {k: torch.zeros(n) for k in ("tau_ratio", "qdot_ratio", "power_w", "base_acc")}
         self.limit_hit = torch.zeros(n, dtype=torch.bool)
@@ -92,6 +93,7 @@ def run_batch(scenario, env, policy, conditions: list[dict], trials: int, seed: 
     falls, meter = FallDetector(n, 0.0), SafetyMeter(env)
     ended = np.zeros(n, dtype=bool)
     heights, vx_err, xs, legs, times, reward = [], [], [], [], [], np.zeros(n)
+    bar = progress(scenario.duration_s + scenario.settle_s, f"{scenario.name}, {n} robots")
     while t < scenario.duration_s - 1e-9:
         commands = np.zeros((n, 3)) if t < 0 else scenario.commands(t, n)
         env.set_fixed_commands(torch.from_numpy(commands).float(), observe=False)  # seen from the next step
@@ -100,6 +102,7 @@ def run_batch(scenario, env, policy, conditions: list[dict], trials: int, seed: 
         with torch.no_grad():
             obs, rewards, dones, _ = env.step(policy(obs))
         t += env.step_dt
+        bar.update(env.step_dt)
         falls.dt = env.step_dt
         falls.update(env.base_height.numpy(), env.termination_flags["flipped"].numpy())
         if t > 0:
@@ -112,6 +115,7 @@ def run_batch(scenario, env, policy, conditions: list[dict], trials: int, seed: 
             times.append(t)
             vx_err.append(np.abs(env.base_lin_vel[:, 0].numpy() - commands[:, 0]))
             reward += rewards.numpy()
+    bar.close()
     record = {"height": np.stack(heights), "x": np.stack(xs), "vx_err": np.stack(vx_err), "reward": reward,
               "fallen": falls.fallen, "ended": ended}
     succeeded = scenario.success(record)

@@ -17,6 +17,7 @@ import numpy as np
 import torch
 
 from legged_gym.evaluation.conditions import NOMINAL, latency_overrides
+from legged_gym.robots import go2
 
 GRAVITY = 9.81
 
@@ -78,7 +79,7 @@ class SingleLegFailure(Scenario):
     single-leg-failure figure); success: no fall within 5 s of the onset."""
     name = "single_leg_failure"
     fraction: float = 0.2
-    tau_end: float = 23.5
+    tau_end: float = go2.TAU_END
     length_s: float = 1.0
     onset_s: tuple[float, float] = (2.0, 3.0)
     duration_s: float = 8.0
@@ -182,7 +183,7 @@ class LegSweep(Scenario):
     force_n: float = 30.0
     length_s: float = 0.3
     onset_s: tuple[float, float] = (1.0, 2.0)
-    foot: str = "FL_foot"
+    foot: str = go2.FEET[0]
     duration_s: float = 6.0
 
     def setup(self, env, condition, rng):
@@ -240,7 +241,7 @@ class SoftTerrain(Scenario):
     solref: tuple[float, float] = (0.1, 1.0)
     distance_m: float = 3.0
     duration_s: float = 6.0
-    feet: tuple[str, ...] = ("FL_foot", "FR_foot", "RL_foot", "RR_foot")
+    feet: tuple[str, ...] = go2.FEET
     foot_radius: float = 0.022
 
     def conditions(self):

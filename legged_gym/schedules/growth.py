@@ -17,6 +17,7 @@ import math
 from dataclasses import dataclass
 from typing import Optional
 
+from legged_gym.robots.go2 import TAU_END
 from legged_gym.utils.config import ConfigError
 
 
@@ -25,7 +26,7 @@ class GrowthCfg:
     k: float = 3e-5  # Gompertz growth rate
     t0: float = 24000.0  # inflection step: G(t0) = 1/e
     tau_start: float = 7.05  # [N m] 0.3 x tau_end
-    tau_end: float = 23.5  # [N m] full-capacity torque limit, all joints
+    tau_end: float = TAU_END  # [N m] full-capacity torque limit, all joints
     f_start: float = 100.0  # [Hz] policy frequency at G = 0
     f_end: float = 200.0  # [Hz] at G = 1
     fixed_G: Optional[float] = None  # None: grow with t; 1.0: full capacity

@@ -24,6 +24,7 @@ import sys
 from pathlib import Path
 
 import torch
+from tqdm import tqdm
 
 from legged_gym.envs import task_registry
 from legged_gym.learning.estimator import regress, velocity_error
@@ -63,7 +64,8 @@ def collect(env, policy, seconds: float):
     """Histories and simulator velocities along the deployed policy's own rollouts."""
     obs = env.get_observations()
     history, target = [], []
-    for step in range(int(round(seconds / env.step_dt))):
+    steps = int(round(seconds / env.step_dt))
+    for step in tqdm(range(steps), desc=f"collect, {env.num_envs} robots", unit="step", disable=None, leave=False):
         with torch.no_grad():
             obs, _, _, _ = env.step(policy(obs))
         if step % STRIDE == 0:
@@ -82,7 +84,7 @@ def describe(actor, history, target) -> str:
 def fit(actor, history, target, epochs: int, lr: float, mixed_precision: bool) -> float:
     optimizer = torch.optim.Adam(actor.estimator.parameters(), lr=lr)
     mini_batches = max(history.shape[0] // BATCH, 1)
-    for epoch in range(epochs):
+    for epoch in tqdm(range(epochs), desc="fit", unit="epoch", disable=None, leave=False):
         for group in optimizer.param_groups:
             group["lr"] = lr * 0.5 * (1 + math.cos(math.pi * epoch / epochs))
         loss = regress(actor, optimizer, history, target, 1, mini_batches, mixed_precision)

@@ -33,6 +33,7 @@ from legged_gym.utils.cli import parse_command
 from legged_gym.utils.config import ConfigError
 from legged_gym.sim.batch_sim import build_spec
 from legged_gym.utils.export import export_policy
+from legged_gym.utils.progress import progress
 from legged_gym.utils.runs import LOG_ROOT
 
 FPS = 30
@@ -120,6 +121,7 @@ def run(env, policy, args, summary: Summary, trace: dict, video=None, viewer=Non
     obs = env.get_observations()
     falls = FallDetector(env.num_envs, 0.0)
     t = 0.0
+    bar = progress(args.seconds, "play")
     while t < args.seconds:
         if viewer is not None:  # keyboard commands take effect from the next observation
             env.set_fixed_commands(torch.tensor(args.command))
@@ -129,6 +131,7 @@ def run(env, policy, args, summary: Summary, trace: dict, video=None, viewer=Non
         true_v = env.base_lin_vel.clone()
         obs, _, _, _ = env.step(actions)
         t += env.step_dt
+        bar.update(env.step_dt)
         falls.dt = env.step_dt
         falls.update(env.base_height.numpy(), env.termination_flags["flipped"].numpy())
         summary.falls = falls.count
@@ -146,6 +149,7 @@ def run(env, policy, args, summary: Summary, trace: dict, video=None, viewer=Non
             if not viewer.is_running():
                 break
             viewer.sync_from(env)
+    bar.close()
 
 
 def report_gait(trace: dict, path: str, command) -> None:

@@ -11,6 +11,7 @@ from typing import Optional
 
 from legged_gym import LEGGED_GYM_ROOT_DIR
 from legged_gym.actuators import BiomechanicalActuatorCfg, LatencyCfg
+from legged_gym.robots import go2
 from legged_gym.schedules import GrowthCfg
 from legged_gym.sim.terrain import TerrainCfg
 
@@ -53,15 +54,15 @@ class AssetCfg:
 @dataclass
 class InitStateCfg:
     base_height: float = 0.10  # [m] above the terrain; raised to the lowest non-penetrating height
-    hip: float = 0.1  # [rad] left legs; right legs mirrored
-    thigh: float = 1.45
-    calf: float = -2.5
+    hip: float = go2.LYING["hip"]  # [rad] left legs; right legs mirrored
+    thigh: float = go2.LYING["thigh"]
+    calf: float = go2.LYING["calf"]
     joint_scale_range: tuple[float, float] = (0.95, 1.05)  # reset joints = default x U(range)
     # share of resets standing instead of lying (paper: 0, every reset lying flat); an exploration aid
     # for small sample budgets: standing robots show the learner what walking pays
     standing_fraction: float = 0.0
-    stand_thigh: float = 0.8  # [rad] standing pose (hips as above)
-    stand_calf: float = -1.5
+    stand_thigh: float = go2.STANDING["thigh"]  # [rad] standing pose (hips as above)
+    stand_calf: float = go2.STANDING["calf"]
 
 
 @dataclass

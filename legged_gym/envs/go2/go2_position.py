@@ -14,6 +14,7 @@ calves for the collision penalty, the base for termination.
 import torch
 
 from legged_gym.envs.go2.go2_robot import Go2Robot
+from legged_gym.robots import go2
 
 CONTACT_N = 1.0  # [N] a foot or base touches above this (legged_gym)
 COLLISION_N = 0.1  # [N] a penalized body collides above this (legged_gym)
@@ -23,13 +24,8 @@ class Go2Position(Go2Robot):
     def _default_joint_pos(self, joint_names, standing: bool = False):
         """legged_gym's Go2 pose, for the observation reference, the PD target at zero action and resets."""
         ip = self.cfg.init_state
-        def default(name):
-            if "hip" in name:
-                return ip.hip if name[1] == "L" else -ip.hip
-            if "thigh" in name:
-                return ip.stand_thigh if name.startswith("F") else ip.rear_stand_thigh
-            return ip.stand_calf
-        return torch.tensor([default(n) for n in joint_names])
+        return torch.tensor(go2.pose(joint_names, {"hip": ip.hip, "thigh": ip.stand_thigh,
+                                                   "rear_thigh": ip.rear_stand_thigh, "calf": ip.stand_calf}))
 
     # ----- buffers and contacts ----------------------------------------------------------------
     def _init_buffers(self, model):

@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 
 from legged_gym import LEGGED_GYM_ROOT_DIR
 from legged_gym.actuators import PDActuatorCfg
+from legged_gym.robots import go2
 from legged_gym.envs.base.legged_robot_config import (AssetCfg, DomainRandCfg, InitStateCfg, LeggedRobotCfg,
                                                       NoiseCfg, RewardsCfg)
 from legged_gym.schedules import GrowthCfg
@@ -28,7 +29,7 @@ class PositionAssetCfg(AssetCfg):
     # the MJCF's own joint ranges (Unitree's URDF), not SATA's restricted ones [rad]
     front_thigh_range: tuple[float, float] = (-1.5708, 3.4907)
     rear_thigh_range: tuple[float, float] = (-0.5236, 4.5379)
-    foot_bodies: tuple[str, ...] = ("FL_foot", "FR_foot", "RL_foot", "RR_foot")
+    foot_bodies: tuple[str, ...] = go2.FEET
     penalize_contacts_on: tuple[str, ...] = ("thigh", "calf")  # body names containing these
     terminate_after_contacts_on: tuple[str, ...] = ("base",)
 
@@ -37,9 +38,9 @@ class PositionAssetCfg(AssetCfg):
 class PositionInitStateCfg(InitStateCfg):
     """Every episode starts standing in the default pose (hips +-0.1, thighs 0.8 front / 1.0 rear, calves -1.5)."""
     standing_fraction: float = 1.0
-    stand_thigh: float = 0.8  # front
-    rear_stand_thigh: float = 1.0
-    stand_calf: float = -1.5
+    stand_thigh: float = go2.STANDING["thigh"]  # front
+    rear_stand_thigh: float = go2.REAR_STAND_THIGH
+    stand_calf: float = go2.STANDING["calf"]
 
 
 @dataclass

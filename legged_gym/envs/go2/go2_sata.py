@@ -12,6 +12,7 @@ the authors' release (see docs/rewards.md).
 import torch
 
 from legged_gym.envs.go2.go2_robot import Go2Robot
+from legged_gym.robots import go2
 from legged_gym.utils.config import ConfigError
 
 
@@ -19,11 +20,7 @@ class Go2Sata(Go2Robot):
     def _default_joint_pos(self, joint_names, standing: bool = False):
         ip = self.cfg.init_state
         thigh, calf = (ip.stand_thigh, ip.stand_calf) if standing else (ip.thigh, ip.calf)
-        def default(name):
-            if "hip" in name:
-                return ip.hip if name[1] == "L" else -ip.hip
-            return thigh if "thigh" in name else calf
-        return torch.tensor([default(n) for n in joint_names])
+        return torch.tensor(go2.pose(joint_names, {"hip": ip.hip, "thigh": thigh, "calf": calf}))
 
     OBS_LAYOUT = ("v", "w", "g", "q - q_default", "qdot", "cmd", "tau", "zeta")
 

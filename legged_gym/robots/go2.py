@@ -1,0 +1,34 @@
+"""The Unitree Go2's facts, once: what the env, the scenarios, the gait analysis and the DDS stand-in share.
+
+Joint names are "<leg>_<part>_joint" (leg FL, FR, RL, RR; part hip, thigh,
+calf) and foot bodies "<leg>_foot", as in resources/robots/go2/go2.xml. A pose
+is stated for the left legs; the right hips are mirrored (negated), thighs and
+calves are not.
+"""
+
+FEET = ("FL_foot", "FR_foot", "RL_foot", "RR_foot")
+LYING = {"hip": 0.1, "thigh": 1.45, "calf": -2.5}  # [rad] SATA's start: lying flat, legs folded
+STANDING = {"hip": 0.1, "thigh": 0.8, "calf": -1.5}  # [rad] standing on the feet (front thighs; legged_gym's)
+REAR_STAND_THIGH = 1.0  # [rad] legged_gym's Go2 stands with its rear thighs further back
+TAU_END = 23.5  # [N m] SATA's full-capacity torque limit, every joint (paper Table III)
+QDOT_LIMIT = (30.1, 30.1, 20.07)  # [rad/s] hip, thigh, calf: the Go2's joint-speed limits (paper Table III)
+
+
+def part(joint_name: str) -> str:
+    """'hip', 'thigh' or 'calf'."""
+    return joint_name.split("_")[1]
+
+
+def mirrored(joint_name: str, left_value: float) -> float:
+    """A left leg's joint value for this joint: right hips negated."""
+    return -left_value if part(joint_name) == "hip" and joint_name[1] == "R" else left_value
+
+
+def pose(joint_names, by_part: dict) -> list[float]:
+    """The joint angles of a pose given per part for the left legs, e.g. `pose(names, LYING)`; a
+    "rear_thigh" entry, if any, for the rear legs' thighs."""
+    def left(name):
+        if part(name) == "thigh" and name.startswith("R"):
+            return by_part.get("rear_thigh", by_part["thigh"])
+        return by_part[part(name)]
+    return [mirrored(n, left(n)) for n in joint_names]
