@@ -8,7 +8,7 @@ import torch
 
 from legged_gym.deploy.actuators import make_actuator
 from legged_gym.deploy.observation import ActuatorState, ObservationBuilder, RobotState, check_format
-from legged_gym.utils.config import ConfigError
+from legged_gym.utils.errors import ConfigError
 
 
 def load_spec(export_dir: Path) -> dict:

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from legged_gym.utils.config import ConfigError
+from legged_gym.utils.errors import ConfigError
 
 FORMAT_VERSION = 3  # 3: control.latency, the latency range the policy was trained with
 

@@ -1,7 +1,7 @@
 """The conditions a policy is evaluated at, as config overrides: deployment, the nominal robot, a fixed latency."""
 
 from legged_gym.envs.base.legged_robot_config import SimCfg
-from legged_gym.utils.config import ConfigError
+from legged_gym.utils.errors import ConfigError
 
 # full capacity, nothing random but the robot itself, and the command applied at once (issue 28's latency
 # is an explicit condition, `latency_overrides`)

@@ -8,7 +8,8 @@ from rsl_rl.runners import OnPolicyRunner
 from legged_gym.envs import task_registry
 from legged_gym.evaluation.conditions import DEPLOYMENT
 from legged_gym.utils import cli
-from legged_gym.utils.config import ConfigError, apply_overrides, load_yaml
+from legged_gym.utils.config import apply_overrides, load_yaml
+from legged_gym.utils.errors import ConfigError
 from legged_gym.utils.export import ExportedPolicy
 from legged_gym.utils.runs import find_checkpoint, load_checkpoint, pretrained_policy_dir, resolve_device
 

@@ -19,7 +19,7 @@ from datetime import timedelta
 import torch
 from rsl_rl.runners import OnPolicyRunner
 
-from legged_gym.utils.config import ConfigError
+from legged_gym.utils.errors import ConfigError
 
 
 @dataclass(frozen=True)

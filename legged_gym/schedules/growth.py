@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from typing import Optional
 
 from legged_gym.robots.go2 import TAU_END
-from legged_gym.utils.config import ConfigError
+from legged_gym.utils.errors import ConfigError
 
 
 @dataclass

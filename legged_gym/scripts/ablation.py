@@ -29,7 +29,7 @@ from legged_gym.evaluation.protocol import COMMANDS, protocol_overrides, report,
 from legged_gym.evaluation.robustness import run_scenario
 from legged_gym.evaluation.scenarios import SCENARIOS
 from legged_gym.utils import cli
-from legged_gym.utils.config import ConfigError
+from legged_gym.utils.errors import ConfigError
 from legged_gym.utils.runs import PRETRAINED_ROOT
 
 # label -> shipped export: the three runs of the ablation's budget (1,000 iterations, seed 1), and the shipped

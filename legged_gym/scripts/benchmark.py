@@ -37,7 +37,8 @@ from legged_gym.envs import task_registry
 from legged_gym.learning.distributed import DistributedRunner, ranks_from_env, share_work
 from legged_gym.learning.floors import (RolloutPhysics, elementwise_floor, hidden_layers, matmul_flops,
                                        record_matmuls, replay_matmuls, time_iterations)
-from legged_gym.utils.config import ConfigError, apply_overrides
+from legged_gym.utils.config import apply_overrides
+from legged_gym.utils.errors import ConfigError
 from legged_gym.utils.memory import retain_freed_memory
 
 

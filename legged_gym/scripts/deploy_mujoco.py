@@ -19,7 +19,7 @@ from pathlib import Path
 
 from legged_gym.deploy.sim2sim import rollout
 from legged_gym.utils.cli import parse_command
-from legged_gym.utils.config import ConfigError
+from legged_gym.utils.errors import ConfigError
 from legged_gym.utils.runs import pretrained_policy_dir
 
 

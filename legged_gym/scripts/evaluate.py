@@ -25,7 +25,7 @@ from legged_gym.evaluation.policies import add_policy_args, load_exported, load_
 from legged_gym.evaluation.protocol import COMMANDS, protocol_overrides, report, run_protocol
 from legged_gym.utils.runs import LOG_ROOT
 from legged_gym.utils import cli
-from legged_gym.utils.config import ConfigError
+from legged_gym.utils.errors import ConfigError
 
 
 def make(args, terrain: str):

@@ -31,7 +31,7 @@ from legged_gym.learning.estimator import regress, velocity_error
 from legged_gym.evaluation.policies import (add_policy_args, deployment_runner, load_exported, load_runner,
                                           resolve_pretrained)
 from legged_gym.utils import cli
-from legged_gym.utils.config import ConfigError
+from legged_gym.utils.errors import ConfigError
 from legged_gym.utils.export import export_policy
 from legged_gym.utils.runs import LOG_ROOT, fresh_dir, new_run_dir, resolve_device
 

@@ -30,7 +30,7 @@ from legged_gym.evaluation.policies import add_policy_args, load_exported, load_
 from legged_gym.evaluation.summary import Summary
 from legged_gym.utils import cli
 from legged_gym.utils.cli import parse_command
-from legged_gym.utils.config import ConfigError
+from legged_gym.utils.errors import ConfigError
 from legged_gym.sim.batch_sim import build_spec
 from legged_gym.utils.export import export_policy
 from legged_gym.utils.progress import progress

@@ -16,7 +16,7 @@ from pathlib import Path
 
 from legged_gym.evaluation.curves import PANELS, has_events, plot, read_scalars
 from legged_gym.utils import cli
-from legged_gym.utils.config import ConfigError
+from legged_gym.utils.errors import ConfigError
 
 
 def runs_by_label(args: list[str]) -> dict:

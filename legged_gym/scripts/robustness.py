@@ -25,7 +25,7 @@ from legged_gym.evaluation.report import write_report
 from legged_gym.evaluation.robustness import run_scenario, solver_settings, summary_line, table
 from legged_gym.evaluation.scenarios import SCENARIOS
 from legged_gym.utils import cli
-from legged_gym.utils.config import ConfigError
+from legged_gym.utils.errors import ConfigError
 from legged_gym.utils.runs import LOG_ROOT, PRETRAINED_ROOT
 
 REPORT = Path(LEGGED_GYM_ROOT_DIR) / "docs" / "robustness.md"

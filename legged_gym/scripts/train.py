@@ -23,7 +23,8 @@ import torch
 from legged_gym.envs import task_registry
 from legged_gym.learning.distributed import DistributedRunner, StopRequest, TrainingStopped, ranks_from_env, share_work
 from legged_gym.utils import cli
-from legged_gym.utils.config import ConfigError, dump_yaml
+from legged_gym.utils.config import dump_yaml
+from legged_gym.utils.errors import ConfigError
 from legged_gym.utils.memory import retain_freed_memory
 from legged_gym.utils.runs import LOG_ROOT, find_checkpoint, load_checkpoint, new_run_dir, resolve_device
 

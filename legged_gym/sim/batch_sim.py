@@ -13,7 +13,7 @@ import numpy as np
 from mujoco import batch as mj_batch
 
 from legged_gym.sim.terrain import FLOOR, Terrain
-from legged_gym.utils.config import ConfigError
+from legged_gym.utils.errors import ConfigError
 
 
 def build_spec(asset_file: str, terrain: Terrain, dt: float, solver_iterations: Optional[int] = None,

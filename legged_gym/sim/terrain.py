@@ -17,7 +17,7 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 
-from legged_gym.utils.config import ConfigError
+from legged_gym.utils.errors import ConfigError
 
 
 FLOOR = "floor"  # the ground geom's name

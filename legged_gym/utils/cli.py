@@ -2,7 +2,8 @@
 
 import argparse
 
-from legged_gym.utils.config import ConfigError, apply_overrides
+from legged_gym.utils.config import apply_overrides
+from legged_gym.utils.errors import ConfigError
 from legged_gym.utils.task_registry import task_registry
 
 

@@ -14,9 +14,7 @@ from typing import Any, Iterable
 
 import yaml
 
-
-class ConfigError(ValueError):
-    """A config the user wrote cannot be applied."""
+from legged_gym.utils.errors import ConfigError
 
 
 def _field_names(cfg) -> list[str]:

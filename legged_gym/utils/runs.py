@@ -11,7 +11,7 @@ from typing import Optional
 import torch
 
 from legged_gym import LEGGED_GYM_ROOT_DIR
-from legged_gym.utils.config import ConfigError
+from legged_gym.utils.errors import ConfigError
 
 _MODEL = re.compile(r"model_(\d+)\.pt$")
 PRETRAINED_ROOT = Path(LEGGED_GYM_ROOT_DIR) / "resources" / "policies"

@@ -4,7 +4,8 @@ import difflib
 from dataclasses import dataclass
 from typing import Callable, Optional
 
-from legged_gym.utils.config import ConfigError, apply_overrides
+from legged_gym.utils.config import apply_overrides
+from legged_gym.utils.errors import ConfigError
 
 
 @dataclass

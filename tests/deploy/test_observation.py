@@ -8,7 +8,7 @@ import torch
 
 from legged_gym.deploy.observation import ActuatorState, ObservationBuilder, RobotState, check_format
 from legged_gym.envs import task_registry
-from legged_gym.utils.config import ConfigError
+from legged_gym.utils.errors import ConfigError
 from legged_gym.utils.export import write_deployment
 
 

@@ -5,7 +5,7 @@ import pytest
 import torch
 
 from legged_gym.envs import task_registry
-from legged_gym.utils.config import ConfigError
+from legged_gym.utils.errors import ConfigError
 
 
 def record_substeps(env, steps: int):

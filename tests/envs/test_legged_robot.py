@@ -5,7 +5,7 @@ import pytest
 import torch
 
 from legged_gym.envs import task_registry
-from legged_gym.utils.config import ConfigError
+from legged_gym.utils.errors import ConfigError
 
 CLEAN = ["noise.add_noise=false", "domain_rand.obs_loss_prob=0", "domain_rand.action_loss_prob=0"]
 

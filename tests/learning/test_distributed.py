@@ -14,7 +14,7 @@ import torch
 
 from legged_gym.learning.distributed import Ranks, share_work
 from legged_gym.envs import task_registry
-from legged_gym.utils.config import ConfigError
+from legged_gym.utils.errors import ConfigError
 
 WORKER = Path(__file__).with_name("distributed_worker.py")
 TRAIN = Path(__file__).parents[2] / "legged_gym" / "scripts" / "train.py"

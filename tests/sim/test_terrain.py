@@ -58,7 +58,7 @@ def test_spawn_origins_lie_on_tile_platforms():
 
 
 def test_unknown_mesh_type_is_a_clear_error():
-    from legged_gym.utils.config import ConfigError
+    from legged_gym.utils.errors import ConfigError
     with pytest.raises(ConfigError, match="mesh_type"):
         Terrain(TerrainCfg(mesh_type="trimesh"), np.random.default_rng(0))
 

@@ -1,7 +1,8 @@
 import pytest
 
 from legged_gym.envs.go2.go2_sata_config import Go2SataCfg
-from legged_gym.utils.config import ConfigError, apply_overrides, dump_yaml, load_yaml, to_dict
+from legged_gym.utils.config import apply_overrides, dump_yaml, load_yaml, to_dict
+from legged_gym.utils.errors import ConfigError
 
 
 def test_overrides_parse_yaml_values_to_field_types():

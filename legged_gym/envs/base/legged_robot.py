@@ -23,7 +23,7 @@ from legged_gym.envs.base.legged_robot_config import LeggedRobotCfg
 from legged_gym.schedules import Growth
 from legged_gym.sim.batch_sim import BatchSim, build_spec, compile_spec, motor_joints
 from legged_gym.sim.terrain import Terrain
-from legged_gym.utils.config import ConfigError
+from legged_gym.utils.errors import ConfigError
 from legged_gym.utils.math import quat_rotate_inverse, yaw_of
 
 # body-frame offsets of the terrain samples under the robot [m]

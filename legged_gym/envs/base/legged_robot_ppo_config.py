@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 from typing import Optional
 
 from legged_gym.learning.actor import VELOCITY_SOURCES
-from legged_gym.utils.config import ConfigError
+from legged_gym.utils.errors import ConfigError
 
 
 @dataclass

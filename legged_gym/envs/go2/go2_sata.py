@@ -13,7 +13,7 @@ import torch
 
 from legged_gym.envs.go2.go2_robot import Go2Robot
 from legged_gym.robots import go2
-from legged_gym.utils.config import ConfigError
+from legged_gym.utils.errors import ConfigError
 
 
 class Go2Sata(Go2Robot):
