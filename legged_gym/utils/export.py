@@ -26,12 +26,9 @@ from torch import nn
 
 from legged_gym.deploy.controller import load_spec
 from legged_gym.deploy.observation import FORMAT_VERSION
-from legged_gym.envs.go2.go2_robot import ACC_SCALE
+from legged_gym.envs.go2.observations import HISTORY_FRAME
 from legged_gym.sim.batch_sim import build_spec, set_joint_ranges
 from legged_gym.sim.terrain import Terrain, TerrainCfg
-
-HISTORY_FRAME = ["q - q_default", "qdot", "acc", "w", "g"]
-
 
 class DeployPolicy(nn.Module):
     """Estimator + actor: (obs without v, history) -> action mean."""
@@ -70,40 +67,10 @@ class ExportedPolicy:
         return self.graph.estimate_velocity(history)
 
 
-# What each observation name is on a robot: (deploy.json source, frame, units, meaning)
-ENTRY_MEANING = {
-    "w": ("imu.gyroscope", "base", "rad/s", "base angular velocity, as the IMU gyroscope reads it"),
-    "g": ("imu.quaternion", "base", "1", "gravity direction (0, 0, -1) rotated into the base frame by the inverse "
-          "of the IMU orientation quaternion (w, x, y, z)"),
-    "q - q_default": ("joints.position", "joint", "rad", "joint angle minus default_joint_pos"),
-    "qdot": ("joints.velocity", "joint", "rad/s", "joint velocity"),
-    "cmd": ("command", "base, heading-aligned", "m/s, m/s, rad/s", "the operator's command [vx, vy, yaw rate]"),
-    "tau": ("actuator.tau", "joint", "N m", "the actuator's torque at the last physics substep of the previous "
-            "policy step, after its clip to torque_bound (before any safety ramp); zeros before the first step"),
-    "zeta": ("actuator.zeta", "joint", "N m s", "the actuator's fatigue after that substep; zeros at start"),
-    "last_action": ("policy.action", "joint", "1", "the policy's previous output, after the action clip; "
-                    "zeros at start"),
-    "acc": ("imu.accelerometer", "base (IMU site)", "m/s^2", "specific force as an accelerometer reads it: "
-            "gravity included, +9.81 on z when the robot rests level"),
-}
-
-
-def _entries(names, scales: dict, sizes: dict) -> list[dict]:
-    out = []
-    for name in names:
-        source, frame, units, meaning = ENTRY_MEANING[name]
-        out.append({"name": name, "size": sizes[name], "source": source, "frame": frame, "units": units,
-                    "scale": scales[name], "meaning": meaning})
-    return out
-
-
 def deploy_spec(env, start_qpos: list[float]) -> dict:
     """deploy.json: everything a robot-side implementation needs, with no guessing (format 3)."""
     cfg = env.cfg
     s = cfg.obs_scales
-    layout = list(env.OBS_LAYOUT[1:])  # v comes from the estimator
-    scales = env.observation_scales() | {"acc": ACC_SCALE}
-    sizes = env._observation_sizes() | {"acc": 3}
     return {
         "format_version": FORMAT_VERSION,
         "task": cfg.name,
@@ -116,7 +83,7 @@ def deploy_spec(env, start_qpos: list[float]) -> dict:
         "default_joint_pos": env.default_dof_pos.tolist(),
         "observation": {
             "order": "the entries' scaled values concatenated in this order, then clipped to +-clip",
-            "entries": _entries(layout, scales, sizes),
+            "entries": env.observation_entries(env.OBS_LAYOUT[1:]),  # v comes from the estimator
             "clip": s.clip_observations,
         },
         "history": {
@@ -126,7 +93,7 @@ def deploy_spec(env, start_qpos: list[float]) -> dict:
             "timing": "each policy step, the current frame is appended (the oldest dropped) before the policy "
                       "is called",
             "clip": "none: the observation's clip does not apply to history frames",
-            "frame": _entries(HISTORY_FRAME, scales, sizes),
+            "frame": env.observation_entries(HISTORY_FRAME),
         },
         "actuator": env.actuator.deploy_spec(cfg.growth.tau_end),
         "control": {

@@ -1,12 +1,12 @@
 """What every Go2 task shares: joint ranges by name, the observation by layout, the estimator's history,
 the privileged critic.
 
-A Go2 task states its observation as `OBS_LAYOUT`, an order of named
-quantities (`_observation_sources`); each name has one scale and one noise
-(legged_gym's `obs_scales` and `noise`), and the export writes the same layout
-to deploy.json. Every Go2 policy deploys on the same sensors: an 11-frame
-history of [q - q_default, qdot, acc, w, g] (noisy and scaled as the policy
-sees them) feeds the velocity estimator, and the critic sees the clean
+A Go2 task states its observation as `OBS_LAYOUT`, an order of names from the
+observation table (`observations.py`: each term's source, scale and noise, as
+legged_gym's `obs_scales` and `noise`); the export writes the same terms to
+deploy.json. Every Go2 policy deploys on the same sensors: an 11-frame history
+of `HISTORY_FRAME` ([q - q_default, qdot, acc, w, g], noisy and scaled as the
+policy sees them) feeds the velocity estimator, and the critic sees the clean
 observation plus the base height above the terrain, the friction and the
 added base mass. `v` comes first in every layout: the estimator replaces it at
 deployment.
@@ -16,8 +16,7 @@ import torch
 from tensordict import TensorDict
 
 from legged_gym.envs.base.legged_robot import LeggedRobot
-
-ACC_SCALE = 0.1  # IMU specific force [m/s^2] to O(1) estimator inputs
+from legged_gym.envs.go2.observations import HISTORY_FRAME, TERMS
 
 
 class Go2Robot(LeggedRobot):
@@ -37,49 +36,40 @@ class Go2Robot(LeggedRobot):
         super()._init_buffers(model)
         self.privileged = (torch.from_numpy(self.friction).float()[:, None],
                            torch.from_numpy(self.added_mass).float()[:, None])
-        frame = 2 * self.num_actions + 9
-        self.history = torch.zeros(self.num_envs, self.cfg.estimator.history_length, frame)
+        self.history = torch.zeros(self.num_envs, self.cfg.estimator.history_length,
+                                   sum(self.observation_size(n) for n in HISTORY_FRAME))
         self.fresh = torch.ones(self.num_envs, dtype=torch.bool)
-        scales, noise, sizes = self.observation_scales(), self._observation_noise(), self._observation_sizes()
+        sizes = {t: self.observation_size(t) for t in self.OBS_LAYOUT}
         self.obs_slices, start = {}, 0
-        for name in self.OBS_LAYOUT:
-            self.obs_slices[name], start = slice(start, start + sizes[name]), start + sizes[name]
-        self.obs_scale = torch.cat([torch.ones(sizes[n]) * torch.tensor(scales[n]) for n in self.OBS_LAYOUT])
+        for t in self.OBS_LAYOUT:
+            self.obs_slices[t], start = slice(start, start + sizes[t]), start + sizes[t]
+        self.obs_scale = torch.cat([torch.ones(sizes[t]) * torch.tensor(self.observation_scale(t))
+                                    for t in self.OBS_LAYOUT])
+        half = [TERMS[t].noise(self.cfg.noise) if TERMS[t].noise else 0.0 for t in self.OBS_LAYOUT]
         self.noise_scale = self.cfg.noise.noise_level * torch.cat(
-            [torch.full((sizes[n],), noise.get(n, 0.0)) for n in self.OBS_LAYOUT]) * self.obs_scale
+            [torch.full((sizes[t],), h) for t, h in zip(self.OBS_LAYOUT, half)]) * self.obs_scale
         self.num_obs = start
         self.policy_obs = torch.zeros(self.num_envs, self.num_obs)
 
-    def _observation_sizes(self) -> dict[str, int]:
-        j = self.num_actions
-        return {"v": 3, "w": 3, "g": 3, "cmd": 3, "q - q_default": j, "qdot": j, "tau": j, "zeta": j,
-                "last_action": j}
+    def observation_size(self, name: str) -> int:
+        return self.num_actions if TERMS[name].per_joint else 3
 
-    def observation_scales(self) -> dict:
-        """Scale of each observation quantity (legged_gym's obs_scales; cmd per component)."""
-        s = self.cfg.obs_scales
-        return {"v": s.lin_vel, "w": s.ang_vel, "g": 1.0, "cmd": list(s.commands), "q - q_default": s.dof_pos,
-                "qdot": s.dof_vel, "tau": 1.0, "zeta": 1.0, "last_action": 1.0}
+    def observation_scale(self, name: str):
+        return TERMS[name].scale(self.cfg.obs_scales)
 
-    def _observation_noise(self) -> dict[str, float]:
-        """Uniform noise half-width of each quantity before scaling (x noise_level); absent: none."""
-        nz = self.cfg.noise
-        return {"v": nz.lin_vel, "w": nz.ang_vel, "g": nz.gravity, "q - q_default": nz.dof_pos, "qdot": nz.dof_vel,
-                "zeta": nz.fatigue}
-
-    def _observation_sources(self) -> dict[str, torch.Tensor]:
-        """Every quantity a layout may name, unscaled: body-frame velocities, gravity, joints, actuator."""
-        return {"v": self.base_lin_vel, "w": self.base_ang_vel, "g": self.projected_gravity, "cmd": self.commands,
-                "q - q_default": self.dof_pos - self.default_dof_pos, "qdot": self.dof_vel,
-                "tau": self.actuator.tau, "zeta": self.actuator.zeta, "last_action": self.actions}
+    def observation_entries(self, names) -> list[dict]:
+        """Terms `names` as deploy.json describes them: name, size, the robot's source, frame, units, scale and
+        meaning."""
+        return [{"name": n, "size": self.observation_size(n), "source": TERMS[n].robot_source,
+                 "frame": TERMS[n].frame, "units": TERMS[n].units, "scale": self.observation_scale(n),
+                 "meaning": TERMS[n].meaning} for n in names]
 
     def _reset_observation_state(self, env_ids):
         self.fresh[env_ids] = True
 
     def compute_observations(self):
         """The layout's observation, scaled and noised, its loss, the estimator history and the critic."""
-        sources = self._observation_sources()
-        clean = torch.cat([sources[name] for name in self.OBS_LAYOUT], 1) * self.obs_scale
+        clean = torch.cat([TERMS[name].env_source(self) for name in self.OBS_LAYOUT], 1) * self.obs_scale
         clip = self.cfg.obs_scales.clip_observations
         noisy = clean
         if self.cfg.noise.add_noise:
@@ -87,9 +77,9 @@ class Go2Robot(LeggedRobot):
         # observation loss: the policy sees its previous observation again
         lost = (torch.rand(self.num_envs, generator=self.gen) < self.cfg.domain_rand.obs_loss_prob) & ~self.fresh
         self.policy_obs = torch.where(lost[:, None], self.policy_obs, noisy).clamp(-clip, clip)
-        at = self.obs_slices
-        self._push_history(torch.cat([noisy[:, at["q - q_default"]], noisy[:, at["qdot"]], self.imu_acc * ACC_SCALE,
-                                      noisy[:, at["w"]], noisy[:, at["g"]]], 1))
+        at, scale = self.obs_slices, self.observation_scale  # history terms outside the layout (acc): noiseless
+        self._push_history(torch.cat([noisy[:, at[t]] if t in at else TERMS[t].env_source(self) * scale(t)
+                                      for t in HISTORY_FRAME], 1))
         self.fresh[:] = False
         critic = torch.cat([clean.clamp(-clip, clip), self.base_height[:, None], *self.privileged], 1)
         self.obs_dict = TensorDict({
