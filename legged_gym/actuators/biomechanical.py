@@ -18,12 +18,13 @@ from dataclasses import dataclass
 
 import torch
 
-from legged_gym.actuators.delay import Delay
+from legged_gym.actuators.base import Actuator
 from legged_gym.robots.go2 import QDOT_LIMIT
 
 
 @dataclass
 class BiomechanicalActuatorCfg:
+    class_name: str = "BiomechanicalActuator"
     kappa: float = 5.0  # action scale (release: action_scale)
     gamma: float = 0.6  # smoothing ("hysteresis") of the activation
     beta: float = 0.9  # fatigue decay per substep
@@ -34,33 +35,35 @@ class BiomechanicalActuatorCfg:
     fatigue: bool = True  # off: zeta = 0
 
 
-class BiomechanicalActuator:
-    """Batched actuator state and equations, `(num_envs, num_joints)` torch tensors."""
+class BiomechanicalActuator(Actuator):
+    """Batched actuator state and equations; the torque crosses the wire to the motors (`delay`)."""
 
     def __init__(self, cfg: BiomechanicalActuatorCfg, num_envs: int, torque_bound: torch.Tensor, dt: float,
-                 max_delay: int = 0):
+                 default_dof_pos: torch.Tensor, max_delay: int = 0):
+        super().__init__(cfg, num_envs, torque_bound, dt, default_dof_pos, max_delay)
         num_joints = torque_bound.shape[0]
         if num_joints % 3:
             raise ValueError(f"Expected hip, thigh, calf per leg; got {num_joints} joints.")
-        self.cfg = cfg
-        self.dt = dt
-        self.torque_bound = torque_bound
         self.qdot_limit = torch.tensor(cfg.qdot_limit, dtype=torch.float32).repeat(num_joints // 3)
         self.alpha = torch.zeros(num_envs, num_joints)  # activation alpha_t
-        self.zeta = torch.zeros(num_envs, num_joints)  # fatigue zeta_t
-        self.tau = torch.zeros(num_envs, num_joints)  # torque sent to the motors
-        self.delay = Delay(num_envs, num_joints, max_delay)  # the torque crosses the wire to the motors
+        self.hold = torch.zeros(num_envs, dtype=torch.bool)  # lost actions: the activation keeps its value
+        self.tau_limit = None  # the growth schedule's, set before the first step
 
     def reset(self, env_ids: torch.Tensor, zeta0: torch.Tensor) -> None:
         self.alpha[env_ids] = 0.0
         self.tau[env_ids] = 0.0
         self.zeta[env_ids] = zeta0 if self.cfg.fatigue else 0.0
 
-    def compute(self, action: torch.Tensor, q: torch.Tensor, qdot: torch.Tensor, tau_limit: float,
-                hold: torch.Tensor) -> torch.Tensor:
+    def set_torque_limit(self, tau_limit: float) -> None:
+        self.tau_limit = tau_limit
+
+    def lose_actions(self, lost: torch.Tensor) -> None:
+        self.hold = lost
+
+    def compute(self, action: torch.Tensor, q: torch.Tensor, qdot: torch.Tensor) -> torch.Tensor:
         """One substep: the torques reaching the motors, computed from joint velocities `qdot` (positions `q`
-        unused) now or `delay` substeps ago; `hold` (num_envs,) marks lost actions."""
-        cfg = self.cfg
+        unused) now or `delay` substeps ago."""
+        cfg, tau_limit, hold = self.cfg, self.tau_limit, self.hold
         drive = action * (cfg.kappa / tau_limit)
         alpha_cur = torch.tanh(drive) if cfg.activation else drive
         alpha = cfg.gamma * alpha_cur + (1.0 - cfg.gamma) * self.alpha if cfg.smoothing else alpha_cur

@@ -16,36 +16,22 @@ from dataclasses import dataclass
 
 import torch
 
-from legged_gym.actuators.delay import Delay
+from legged_gym.actuators.base import Actuator
 
 
 @dataclass
 class PDActuatorCfg:
+    class_name: str = "PDActuator"
     stiffness: float = 20.0  # Kp [N m/rad]
     damping: float = 0.5  # Kd [N m s/rad]
     action_scale: float = 0.25  # [rad] per unit of action
 
 
-class PDActuator:
-    """Batched PD law, `(num_envs, num_joints)` torch tensors; the interface of `BiomechanicalActuator`."""
+class PDActuator(Actuator):
+    """Batched PD law; the target crosses the wire to the motor drivers (`delay`). No growth, no action loss."""
 
-    def __init__(self, cfg: PDActuatorCfg, num_envs: int, torque_bound: torch.Tensor, dt: float,
-                 default_dof_pos: torch.Tensor, max_delay: int = 0):
-        self.cfg = cfg
-        self.dt = dt
-        self.torque_bound = torque_bound
-        self.default_dof_pos = default_dof_pos
-        self.zeta = torch.zeros(num_envs, torque_bound.shape[0])  # no fatigue: observed as zeros
-        self.tau = torch.zeros(num_envs, torque_bound.shape[0])
-        self.delay = Delay(num_envs, torque_bound.shape[0], max_delay)  # zero action in flight: the default pose
-
-    def reset(self, env_ids: torch.Tensor, zeta0: torch.Tensor) -> None:
-        self.tau[env_ids] = 0.0
-
-    def compute(self, action: torch.Tensor, q: torch.Tensor, qdot: torch.Tensor, tau_limit: float,
-                hold: torch.Tensor) -> torch.Tensor:
-        """One substep's torques, toward the target sent `delay` substeps ago; `tau_limit` and `hold` belong to
-        the biomechanical model and are unused."""
+    def compute(self, action: torch.Tensor, q: torch.Tensor, qdot: torch.Tensor) -> torch.Tensor:
+        """One substep's torques, toward the target sent `delay` substeps ago."""
         cfg = self.cfg
         target = self.default_dof_pos + cfg.action_scale * self.delay(action)
         tau = cfg.stiffness * (target - q) - cfg.damping * qdot

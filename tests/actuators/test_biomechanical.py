@@ -9,21 +9,24 @@ Q = torch.zeros(2, 12)  # joint positions: the biomechanical model does not read
 
 
 def make(**switches):
-    return BiomechanicalActuator(BiomechanicalActuatorCfg(**switches), 2, BOUND, dt=0.005)
+    return BiomechanicalActuator(BiomechanicalActuatorCfg(**switches), 2, BOUND, dt=0.005, default_dof_pos=Q[0])
 
 
-def no_hold(n=2):
-    return torch.zeros(n, dtype=torch.bool)
+def compute(act, a, qdot, tau_limit, lost=(False, False)):
+    """One substep at the growth schedule's `tau_limit`, with the actions of `lost` robots lost."""
+    act.set_torque_limit(tau_limit)
+    act.lose_actions(torch.tensor(lost))
+    return act.compute(a, Q, qdot)
 
 
 def test_activation_is_tanh_of_scaled_action_then_smoothed():
     act = make(hill=False)
     a = torch.full((2, 12), 1.5)
-    tau = act.compute(a, Q, torch.zeros(2, 12), tau_limit=10.0, hold=no_hold())
+    tau = compute(act, a, torch.zeros(2, 12), 10.0)
     alpha = 0.6 * math.tanh(1.5 * 5.0 / 10.0)  # gamma * alpha_cur + (1 - gamma) * 0
     assert torch.allclose(act.alpha, torch.full((2, 12), alpha))
     assert torch.allclose(tau, torch.full((2, 12), 10.0 * alpha))
-    act.compute(a, Q, torch.zeros(2, 12), tau_limit=10.0, hold=no_hold())
+    compute(act, a, torch.zeros(2, 12), 10.0)
     second = 0.6 * math.tanh(0.75) + 0.4 * alpha
     assert torch.allclose(act.alpha, torch.full((2, 12), second))
 
@@ -32,7 +35,7 @@ def test_hill_force_velocity_scales_with_joint_velocity_against_activation():
     act = make(smoothing=False)
     a = torch.full((2, 12), 1.0)
     qdot = torch.tensor([[10.0] * 12, [-10.0] * 12])
-    tau = act.compute(a, Q, qdot, tau_limit=20.0, hold=no_hold())
+    tau = compute(act, a, qdot, 20.0)
     alpha = math.tanh(5.0 / 20.0)
     qlim = torch.tensor([30.1, 30.1, 20.07] * 4)
     expected = 20.0 * alpha * (1 - torch.sign(torch.tensor(alpha)) * qdot / qlim)
@@ -42,24 +45,24 @@ def test_hill_force_velocity_scales_with_joint_velocity_against_activation():
 
 def test_motor_bound_clips_torque():
     act = make(activation=False, smoothing=False)
-    tau = act.compute(torch.full((2, 12), 100.0), Q, torch.full((2, 12), -15.0), tau_limit=23.5, hold=no_hold())
+    tau = compute(act, torch.full((2, 12), 100.0), torch.full((2, 12), -15.0), 23.5)
     assert torch.allclose(tau, BOUND.expand(2, 12))
 
 
 def test_fatigue_accumulates_abs_torque_and_decays():
     act = make(smoothing=False, hill=False)
     a = torch.full((2, 12), -2.0)
-    tau = act.compute(a, Q, torch.zeros(2, 12), tau_limit=23.5, hold=no_hold())
+    tau = compute(act, a, torch.zeros(2, 12), 23.5)
     zeta1 = (0.0 + tau.abs() * 0.005) * 0.9
     assert torch.allclose(act.zeta, zeta1)
-    tau = act.compute(a, Q, torch.zeros(2, 12), tau_limit=23.5, hold=no_hold())
+    tau = compute(act, a, torch.zeros(2, 12), 23.5)
     assert torch.allclose(act.zeta, (zeta1 + tau.abs() * 0.005) * 0.9)
 
 
 def test_ablation_switches_give_linear_torque_and_no_fatigue():
     act = make(activation=False, smoothing=False, hill=False, fatigue=False)
     a = torch.full((2, 12), 0.5)
-    tau = act.compute(a, Q, torch.full((2, 12), 5.0), tau_limit=10.0, hold=no_hold())
+    tau = compute(act, a, torch.full((2, 12), 5.0), 10.0)
     assert torch.allclose(act.alpha, torch.full((2, 12), 0.5 * 5.0 / 10.0))
     assert torch.allclose(tau, torch.full((2, 12), 2.5))  # tau = a * kappa
     assert (act.zeta == 0).all()
@@ -67,16 +70,16 @@ def test_ablation_switches_give_linear_torque_and_no_fatigue():
 
 def test_lost_action_keeps_previous_activation():
     act = make()
-    act.compute(torch.ones(2, 12), Q, torch.zeros(2, 12), 10.0, no_hold())
+    compute(act, torch.ones(2, 12), torch.zeros(2, 12), 10.0)
     before = act.alpha.clone()
-    act.compute(-torch.ones(2, 12), Q, torch.zeros(2, 12), 10.0, torch.tensor([True, False]))
+    compute(act, -torch.ones(2, 12), torch.zeros(2, 12), 10.0, lost=(True, False))
     assert torch.equal(act.alpha[0], before[0])
     assert (act.alpha[1] < before[1]).all()
 
 
 def test_reset_clears_selected_envs_and_sets_initial_fatigue():
     act = make()
-    act.compute(torch.ones(2, 12), Q, torch.zeros(2, 12), 10.0, no_hold())
+    compute(act, torch.ones(2, 12), torch.zeros(2, 12), 10.0)
     act.reset(torch.tensor([1]), torch.full((1, 12), 0.1))
     assert (act.alpha[1] == 0).all() and (act.alpha[0] != 0).all()
     assert torch.allclose(act.zeta[1], torch.full((12,), 0.1))

@@ -90,8 +90,8 @@ def test_episodes_start_standing_and_each_policy_step_is_four_pd_substeps():
     calls = []
     compute = env.actuator.compute
 
-    def recorded(action, q, qdot, tau_limit, hold):
-        tau = compute(action, q, qdot, tau_limit, hold)
+    def recorded(action, q, qdot):
+        tau = compute(action, q, qdot)
         calls.append((q.clone(), qdot.clone(), tau.clone()))
         return tau
 

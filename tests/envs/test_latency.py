@@ -54,8 +54,8 @@ def test_the_pd_target_crosses_the_wire_late_and_the_law_uses_the_current_joint_
                                                             "sim.threads=1", "latency.substeps=[2,2]"])
     calls, compute = [], env.actuator.compute
 
-    def recording_compute(action, q, qdot, tau_limit, hold):
-        tau = compute(action, q, qdot, tau_limit, hold).clone()
+    def recording_compute(action, q, qdot):
+        tau = compute(action, q, qdot).clone()
         calls.append((action.clone(), q.clone(), qdot.clone(), tau))
         return tau
     env.actuator.compute = recording_compute

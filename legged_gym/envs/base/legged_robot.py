@@ -64,6 +64,7 @@ class LeggedRobot:
         self.latency_range = self._latency_range(cfg.latency.substeps)
         self.actuator = make_actuator(cfg.actuator, self.num_envs, torch.from_numpy(self.sim.torque_bound).float(),
                                       cfg.sim.dt, self.default_dof_pos, self.latency_range[1])
+        self.actuator.set_torque_limit(self.growth.tau_limit)
         self._prepare_reward_functions()
         self.reset_idx(torch.arange(self.num_envs))
         self._refresh_state()
@@ -206,14 +207,15 @@ class LeggedRobot:
     def step(self, actions: torch.Tensor):
         clip = self.cfg.env.clip_actions
         self.actions = torch.nan_to_num(actions.detach().to("cpu", torch.float32)).clamp(-clip, clip)
-        hold = torch.rand(self.num_envs, generator=self.gen) < self.cfg.domain_rand.action_loss_prob
-        tau_limit = self.growth.tau_limit
+        lost = torch.rand(self.num_envs, generator=self.gen) < self.cfg.domain_rand.action_loss_prob
+        self.actuator.lose_actions(lost)
+        self.actuator.set_torque_limit(self.growth.tau_limit)
         substeps = self.growth.substeps()
         diverged = np.zeros(self.num_envs, dtype=bool)
         for _ in range(substeps):
             q = torch.nan_to_num(torch.from_numpy(self.sim.qpos[:, 7:]).float(), 0.0, 0.0, 0.0)
             qdot = torch.nan_to_num(torch.from_numpy(self.sim.qvel[:, 6:]).float(), 0.0, 0.0, 0.0)
-            self.sim.ctrl[:] = self.actuator.compute(self.actions, q, qdot, tau_limit, hold).numpy()
+            self.sim.ctrl[:] = self.actuator.compute(self.actions, q, qdot).numpy()
             diverged |= self.sim.step()
         self.step_dt = substeps * self.cfg.sim.dt
         self._post_physics_step(diverged)
