@@ -1,17 +1,73 @@
-"""Where an evaluated policy comes from: a checkpoint, an export, or the shipped one, always at deployment
-conditions; the one home of that logic for play, evaluate, fit_estimator and the robustness suite."""
+"""Where an evaluated policy comes from (a checkpoint, an export, or the shipped one) and the env it runs in,
+always at deployment conditions; the one home of that logic for play, evaluate, fit_estimator, the
+robustness suite and the ablation. Plain values in, (env, policy) out: no command line is read here but in
+`from_args`.
+"""
 
+import dataclasses
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Optional, Sequence
 
 from rsl_rl.runners import OnPolicyRunner
 
 from legged_gym.envs import task_registry
 from legged_gym.evaluation.conditions import DEPLOYMENT
-from legged_gym.utils import cli
+from legged_gym.utils.cli import apply_settings
 from legged_gym.utils.config import apply_overrides, load_yaml
 from legged_gym.utils.errors import ConfigError
 from legged_gym.utils.export import ExportedPolicy
-from legged_gym.utils.runs import find_checkpoint, load_checkpoint, pretrained_policy_dir, resolve_device
+from legged_gym.utils.runs import LOG_ROOT, find_checkpoint, load_checkpoint, pretrained_policy_dir, resolve_device
+
+
+@dataclass(frozen=True)
+class PolicySource:
+    """An export folder (the shipped policies are exports), or a checkpoint of a training run of `task`."""
+    task: str = "go2_sata"
+    export: Optional[Path] = None
+    log_root: Path = LOG_ROOT
+    load_run: Optional[str] = None
+    checkpoint: int = -1  # -1: the run's last
+
+    @classmethod
+    def shipped(cls, task: str) -> "PolicySource":
+        return cls(task=task, export=pretrained_policy_dir(task))
+
+    @classmethod
+    def from_args(cls, args) -> "PolicySource":
+        """--pretrained, --policy, or --load_run / --checkpoint of --task under --log_root."""
+        if args.pretrained:
+            if args.policy or args.load_run:
+                raise ConfigError("--pretrained plays the shipped policy; drop --policy / --load_run, or drop "
+                                  "--pretrained.")
+            return cls.shipped(args.task)
+        return cls(args.task, Path(args.policy) if args.policy else None, Path(getattr(args, "log_root", LOG_ROOT)),
+                   args.load_run, args.checkpoint)
+
+
+@dataclass(frozen=True)
+class EnvSettings:
+    """The knobs a caller sets on the env and the learner; None leaves the config's value."""
+    num_envs: Optional[int] = None
+    seed: Optional[int] = None
+    sim_threads: Optional[int] = None
+    overrides: Sequence[str] = ()  # as --set: "section.field=v", "train.section.field=v"
+    rl_device: str = "cpu"
+    experiment_name: Optional[str] = None
+
+    @classmethod
+    def from_args(cls, args, **changes) -> "EnvSettings":
+        given = cls(args.num_envs, args.seed, args.sim_threads, tuple(args.set), args.rl_device, args.experiment_name)
+        return dataclasses.replace(given, **changes)
+
+    def apply(self, env_cfg, train_cfg) -> None:
+        apply_settings(env_cfg, train_cfg, num_envs=self.num_envs, seed=self.seed, sim_threads=self.sim_threads,
+                       experiment_name=self.experiment_name, overrides=self.overrides)
+
+
+def from_command_line(args, **settings) -> tuple[PolicySource, EnvSettings]:
+    """A script's policy source and env settings from its parsed command line; `settings` replace the line's."""
+    return PolicySource.from_args(args), EnvSettings.from_args(args, **settings)
 
 
 def add_policy_args(p) -> None:
@@ -20,49 +76,48 @@ def add_policy_args(p) -> None:
                    help="the policy shipped with the package, resources/policies/<task>/")
 
 
-def resolve_pretrained(args) -> None:
-    """--pretrained is --policy with the shipped export of the task."""
-    if args.pretrained:
-        if args.policy or args.load_run:
-            raise ConfigError("--pretrained plays the shipped policy; drop --policy / --load_run, or drop --pretrained.")
-        args.policy, args.pretrained = str(pretrained_policy_dir(args.task)), False
-
-
-def load_exported(args, extra_overrides=()):
-    """Env at deployment conditions and an exported policy, on the task it was exported from."""
-    policy = ExportedPolicy(Path(args.policy))
-    task = policy.spec["task"] or args.task
-    env_cfg, train_cfg = task_registry.get_env_cfg(task), task_registry.get_train_cfg(task)
-    deployment_overrides(args, env_cfg, train_cfg, extra_overrides)
-    return task_registry.make_env(task, env_cfg), policy
-
-
-def deployment_overrides(args, env_cfg, train_cfg, extra_overrides) -> None:
-    """Deployment conditions, then the command line, then the caller's overrides: the later wins."""
-    apply_overrides(env_cfg, DEPLOYMENT)
-    cli.apply_args(args, env_cfg, train_cfg)
-    apply_overrides(env_cfg, list(extra_overrides))
-
-
-def load_policy(args, extra_overrides=(), velocity_source: str = "estimate"):
-    """Env at deployment conditions and the inference policy of a checkpoint; ConfigError on mistakes."""
-    env, runner, path = load_runner(args, extra_overrides, velocity_source)
+def load(source: PolicySource, settings: EnvSettings = EnvSettings(), extra_overrides=(),
+         velocity_source: str = "estimate"):
+    """(env, policy, where it came from: the export folder or the checkpoint) at deployment conditions."""
+    if source.export is not None:
+        if velocity_source != "estimate":
+            raise ConfigError("--true_velocity needs a checkpoint (--load_run/--checkpoint): an export has its "
+                              "estimator built in.")
+        return (*load_exported(source, settings, extra_overrides), source.export)
+    env, runner, path = load_runner(source, settings, extra_overrides, velocity_source)
     return env, runner.get_inference_policy(runner.device), path
 
 
-def load_runner(args, extra_overrides=(), velocity_source: str = "estimate"):
+def load_exported(source: PolicySource, settings: EnvSettings = EnvSettings(), extra_overrides=()):
+    """Env at deployment conditions and an exported policy, on the task it was exported from."""
+    policy = ExportedPolicy(source.export)
+    task = policy.spec["task"] or source.task
+    env_cfg, train_cfg = task_registry.get_env_cfg(task), task_registry.get_train_cfg(task)
+    deployment_overrides(settings, env_cfg, train_cfg, extra_overrides)
+    return task_registry.make_env(task, env_cfg), policy
+
+
+def deployment_overrides(settings: EnvSettings, env_cfg, train_cfg, extra_overrides) -> None:
+    """Deployment conditions, then the caller's settings, then its overrides: the later wins."""
+    apply_overrides(env_cfg, DEPLOYMENT)
+    settings.apply(env_cfg, train_cfg)
+    apply_overrides(env_cfg, list(extra_overrides))
+
+
+def load_runner(source: PolicySource, settings: EnvSettings = EnvSettings(), extra_overrides=(),
+                velocity_source: str = "estimate"):
     """Env at deployment conditions and a runner restored from a checkpoint, its actor on the estimate
     (or, for diagnosis, `velocity_source="simulator"`: on the simulator's velocity)."""
-    env_cfg = task_registry.get_env_cfg(args.task)
-    train_cfg = task_registry.get_train_cfg(args.task)
-    cli.apply_args(args, env_cfg, train_cfg)
-    path = find_checkpoint(args.log_root, train_cfg.runner.experiment_name, args.load_run, args.checkpoint)
+    env_cfg = task_registry.get_env_cfg(source.task)
+    train_cfg = task_registry.get_train_cfg(source.task)
+    settings.apply(env_cfg, train_cfg)
+    path = find_checkpoint(source.log_root, train_cfg.runner.experiment_name, source.load_run, source.checkpoint)
     for cfg, name in ((env_cfg, "env.yaml"), (train_cfg, "train.yaml")):
         if (path.parent / name).is_file():
             load_yaml(cfg, path.parent / name)
-    deployment_overrides(args, env_cfg, train_cfg, extra_overrides)  # ...over the run's own settings
-    device = resolve_device(args.rl_device)
-    env = task_registry.make_env(args.task, env_cfg, device=device)
+    deployment_overrides(settings, env_cfg, train_cfg, extra_overrides)  # ...over the run's own settings
+    device = resolve_device(settings.rl_device)
+    env = task_registry.make_env(source.task, env_cfg, device=device)
     runner = deployment_runner(env, train_cfg, device, velocity_source)
     load_checkpoint(runner, path)
     return env, runner, path

@@ -24,7 +24,7 @@ from pathlib import Path
 from legged_gym import LEGGED_GYM_ROOT_DIR
 from legged_gym.evaluation import ablation, figures
 from legged_gym.evaluation.curves import has_events, plot, read_scalars
-from legged_gym.evaluation.policies import load_exported
+from legged_gym.evaluation.policies import EnvSettings, PolicySource, load_exported
 from legged_gym.evaluation.protocol import COMMANDS, protocol_overrides, report, run_protocol
 from legged_gym.evaluation.robustness import run_scenario
 from legged_gym.evaluation.scenarios import SCENARIOS
@@ -84,8 +84,7 @@ def runs(args, chosen: dict) -> dict:
 def measure(args, label: str, export: Path) -> dict:
     """Speed test, gait, protocol and robustness of one exported policy."""
     def make(num_envs, overrides):
-        args.policy, args.num_envs = str(export), num_envs
-        return load_exported(args, overrides)
+        return load_exported(PolicySource(export=export), EnvSettings.from_args(args, num_envs=num_envs), overrides)
 
     start, speeds = time.perf_counter(), ablation.speeds()
     env, policy = make(args.robots * len(speeds), ablation.STANDING)

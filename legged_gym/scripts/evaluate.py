@@ -21,22 +21,17 @@ randomized ones. The last line keeps its format under both.
 import sys
 
 from legged_gym.evaluation.conditions import NOMINAL, latency_overrides
-from legged_gym.evaluation.policies import add_policy_args, load_exported, load_policy, resolve_pretrained
+from legged_gym.evaluation.policies import EnvSettings, PolicySource, add_policy_args, load
 from legged_gym.evaluation.protocol import COMMANDS, protocol_overrides, report, run_protocol
 from legged_gym.utils.runs import LOG_ROOT
 from legged_gym.utils import cli
 from legged_gym.utils.errors import ConfigError
 
 
-def make(args, terrain: str):
-    args.num_envs = args.robots * len(COMMANDS)
+def make(args, source: PolicySource, terrain: str):
+    settings = EnvSettings.from_args(args, num_envs=args.robots * len(COMMANDS))
     overrides = protocol_overrides(terrain) + latency_overrides(args.latency_ms) + (NOMINAL if args.nominal else [])
-    if args.policy:
-        if args.true_velocity:
-            raise ConfigError("--true_velocity needs a checkpoint (--load_run/--checkpoint): "
-                              "an export has its estimator built in.")
-        return load_exported(args, overrides)
-    return load_policy(args, overrides, "simulator" if args.true_velocity else "estimate")[:2]
+    return load(source, settings, overrides, "simulator" if args.true_velocity else "estimate")[:2]
 
 
 def main(argv=None) -> int:
@@ -54,8 +49,8 @@ def main(argv=None) -> int:
     if args.seed is None:
         args.seed = 1
     try:
-        resolve_pretrained(args)
-        results = run_protocol(lambda terrain: make(args, terrain), args.robots, args.seconds)
+        source = PolicySource.from_args(args)
+        results = run_protocol(lambda terrain: make(args, source, terrain), args.robots, args.seconds)
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2

@@ -28,8 +28,8 @@ from tqdm import tqdm
 
 from legged_gym.envs import task_registry
 from legged_gym.learning.estimator import regress, velocity_error
-from legged_gym.evaluation.policies import (add_policy_args, deployment_runner, load_exported, load_runner,
-                                          resolve_pretrained)
+from legged_gym.evaluation.policies import (EnvSettings, PolicySource, add_policy_args, deployment_runner,
+                                          from_command_line, load_exported, load_runner)
 from legged_gym.utils import cli
 from legged_gym.utils.errors import ConfigError
 from legged_gym.utils.export import export_policy
@@ -91,16 +91,16 @@ def fit(actor, history, target, epochs: int, lr: float, mixed_precision: bool) -
     return loss
 
 
-def load_export(args):
+def load_export(source: PolicySource, settings: EnvSettings):
     """Env at deployment conditions and a runner whose actor holds an export's networks (critic untrained)."""
-    env, exported = load_exported(args)
+    env, exported = load_exported(source, settings)
     train_cfg = task_registry.get_train_cfg(env.cfg.name)
-    cli.apply_args(args, task_registry.get_env_cfg(env.cfg.name), train_cfg)  # load_exported set the env's
-    runner = deployment_runner(env, train_cfg, resolve_device(args.rl_device))
+    settings.apply(task_registry.get_env_cfg(env.cfg.name), train_cfg)  # load_exported set the env's
+    runner = deployment_runner(env, train_cfg, resolve_device(settings.rl_device))
     if not load_export_weights(runner.alg._raw_actor, exported.graph):
-        raise ConfigError(f"The export in {args.policy} does not fit the networks of task '{env.cfg.name}'; "
+        raise ConfigError(f"The export in {source.export} does not fit the networks of task '{env.cfg.name}'; "
                           "export it again with play.py from a run of this task.")
-    return env, runner, Path(args.policy)
+    return env, runner, source.export
 
 
 def load_export_weights(actor, graph) -> bool:
@@ -134,8 +134,9 @@ def save_export(env, runner, args) -> Path:
 def main(argv=None) -> int:
     args = parse_args(argv)
     try:
-        resolve_pretrained(args)
-        env, runner, source = load_export(args) if args.policy else load_runner(args)
+        policy_source, settings = from_command_line(args)
+        load_from = load_export if policy_source.export is not None else load_runner
+        env, runner, source = load_from(policy_source, settings)
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
@@ -153,7 +154,7 @@ def main(argv=None) -> int:
         print(f"round {k}: fitted on {history.shape[0]} samples, MSE {loss:.4f}")
     history, target = collect(env, policy, args.seconds)
     print(f"fitted: on its own rollouts, {describe(actor, history, target)}")
-    print(f"Saved {save_export(env, runner, args) if args.policy else save(runner, source)}")
+    print(f"Saved {save_export(env, runner, args) if policy_source.export is not None else save(runner, source)}")
     return 0
 
 

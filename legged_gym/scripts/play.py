@@ -26,7 +26,7 @@ import torch
 from legged_gym.evaluation.falls import FallDetector
 from legged_gym.evaluation.gait import coherent, foot_contacts, gait_figures, plot_timeline
 from legged_gym.evaluation.conditions import NOMINAL
-from legged_gym.evaluation.policies import add_policy_args, load_exported, load_policy, resolve_pretrained
+from legged_gym.evaluation.policies import add_policy_args, from_command_line, load
 from legged_gym.evaluation.summary import Summary
 from legged_gym.utils import cli
 from legged_gym.utils.cli import parse_command
@@ -116,15 +116,16 @@ class VideoRecorder:
 
 
 def run(env, policy, args, summary: Summary, trace: dict, video=None, viewer=None) -> None:
-    if args.command is not None:
-        env.set_fixed_commands(torch.tensor(args.command))
+    command = viewer.command if viewer is not None else args.command
+    if command is not None:
+        env.set_fixed_commands(torch.tensor(command))
     obs = env.get_observations()
     falls = FallDetector(env.num_envs, 0.0)
     t = 0.0
     bar = progress(args.seconds, "play")
     while t < args.seconds:
         if viewer is not None:  # keyboard commands take effect from the next observation
-            env.set_fixed_commands(torch.tensor(args.command))
+            env.set_fixed_commands(torch.tensor(viewer.command))
         with torch.no_grad():
             actions = policy(obs)
             v_est = policy.estimate_velocity(obs["estimator_history"])
@@ -198,22 +199,21 @@ def plot_leg(trace: dict, path: str, joint_names) -> None:
 class Viewer:
     """MuJoCo's passive viewer on robot 0; arrows change vx / yaw, space stops."""
 
-    def __init__(self, env, args):
+    def __init__(self, env, command):
         import mujoco
         import mujoco.viewer
         self.model = env.sim.batch.get_model(0)
         self.data = mujoco.MjData(self.model)
-        self.args = args
-        args.command = args.command or [0.0, 0.0, 0.0]
+        self.command = list(command or [0.0, 0.0, 0.0])  # what the keys have set; the rollout reads it
         self.handle = mujoco.viewer.launch_passive(self.model, self.data, key_callback=self.on_key)
 
     def on_key(self, key: int) -> None:
         step = {265: (0, 0.1), 264: (0, -0.1), 263: (2, 0.2), 262: (2, -0.2)}  # up, down, left, right
         if key == 32:  # space
-            self.args.command = [0.0, 0.0, 0.0]
+            self.command = [0.0, 0.0, 0.0]
         elif key in step:
             axis, delta = step[key]
-            self.args.command[axis] += delta
+            self.command[axis] += delta
 
     def is_running(self) -> bool:
         return self.handle.is_running()
@@ -232,20 +232,18 @@ def main(argv=None) -> int:
     args = parse_args(argv)
     try:
         check_outputs(args)
-        resolve_pretrained(args)
-        overrides = NOMINAL if args.nominal else []
-        if args.policy:
-            env, policy = load_exported(args, overrides)
-            print(f"Loaded the exported policy in {args.policy}")
+        source, settings = from_command_line(args)
+        env, policy, path = load(source, settings, NOMINAL if args.nominal else [])
+        if source.export is not None:
+            print(f"Loaded the exported policy in {path}")
         else:
-            env, policy, path = load_policy(args, overrides)
             print(f"Loaded {path}; exported to {export_policy(policy, env, path.parent / 'exported')}")
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
     summary, trace = Summary(robots=env.num_envs, seconds=args.seconds), {}
     video = VideoRecorder(env, args.video, args.seconds) if args.video else None
-    viewer = Viewer(env, args) if args.viewer else None
+    viewer = Viewer(env, args.command) if args.viewer else None
     ok = False
     try:
         run(env, policy, args, summary, trace, video, viewer)

@@ -20,7 +20,7 @@ from pathlib import Path
 from legged_gym import LEGGED_GYM_ROOT_DIR
 from legged_gym.deploy.controller import load_spec
 from legged_gym.evaluation import figures
-from legged_gym.evaluation.policies import add_policy_args, load_exported, load_policy, resolve_pretrained
+from legged_gym.evaluation.policies import EnvSettings, PolicySource, add_policy_args, load
 from legged_gym.evaluation.report import write_report
 from legged_gym.evaluation.robustness import run_scenario, solver_settings, summary_line, table
 from legged_gym.evaluation.scenarios import SCENARIOS
@@ -52,13 +52,12 @@ def selected(args) -> list[str]:
     return names
 
 
-def run_policy(args, names: list[str]) -> tuple[dict, str]:
+def run_policy(args, source: PolicySource, names: list[str]) -> tuple[dict, str]:
     """Every scenario's results, and the solver settings they ran at."""
     made = []
 
     def make(num_envs, overrides):
-        args.num_envs = num_envs
-        made.append(load_exported(args, overrides) if args.policy else load_policy(args, overrides)[:2])
+        made.append(load(source, EnvSettings.from_args(args, num_envs=num_envs), overrides)[:2])
         return made[-1]
 
     results = {}
@@ -79,8 +78,7 @@ def main(argv=None) -> int:
     try:
         names = selected(args)
         if not args.all:
-            resolve_pretrained(args)
-            results, solver = run_policy(args, names)
+            results, solver = run_policy(args, PolicySource.from_args(args), names)
             print(solver)
             print(table(results))
             print(summary_line(results))
@@ -90,9 +88,8 @@ def main(argv=None) -> int:
         if not shipped:
             raise ConfigError(f"No shipped policy in {PRETRAINED_ROOT}; run one with --policy or --load_run.")
         for folder in shipped:
-            args.task, args.policy, args.pretrained, args.load_run = folder.name, str(folder), False, None
             print(f"== {folder.name}", flush=True)
-            per_policy[folder.name], solver = run_policy(args, names)
+            per_policy[folder.name], solver = run_policy(args, PolicySource(folder.name, folder), names)
             print(summary_line(per_policy[folder.name]))
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)

@@ -26,21 +26,28 @@ def parser(description: str) -> argparse.ArgumentParser:
 
 def apply_args(args, env_cfg, train_cfg) -> None:
     """Fold the common flags and the --set overrides into the two configs."""
-    if args.num_envs is not None:
-        env_cfg.env.num_envs = args.num_envs
-    if args.seed is not None:
-        env_cfg.env.seed = train_cfg.seed = args.seed
-    if args.sim_threads is not None:
-        env_cfg.sim.threads = args.sim_threads
-    if args.experiment_name:
-        train_cfg.runner.experiment_name = args.experiment_name
-    if args.run_name:
-        train_cfg.runner.run_name = args.run_name
+    apply_settings(env_cfg, train_cfg, num_envs=args.num_envs, seed=args.seed, sim_threads=args.sim_threads,
+                   experiment_name=args.experiment_name, run_name=args.run_name, overrides=args.set)
+
+
+def apply_settings(env_cfg, train_cfg, num_envs=None, seed=None, sim_threads=None, experiment_name=None,
+                   run_name=None, overrides=()) -> None:
+    """The common settings, each left as the config has it when None; `overrides` as --set takes them
+    ("section.field=v" for the env, "train.section.field=v" for training)."""
+    if num_envs is not None:
+        env_cfg.env.num_envs = num_envs
+    if seed is not None:
+        env_cfg.env.seed = train_cfg.seed = seed
+    if sim_threads is not None:
+        env_cfg.sim.threads = sim_threads
+    if experiment_name:
+        train_cfg.runner.experiment_name = experiment_name
+    if run_name:
+        train_cfg.runner.run_name = run_name
     if not train_cfg.runner.experiment_name:
         train_cfg.runner.experiment_name = env_cfg.name
-    train_sets = [s[len("train."):] for s in args.set if s.startswith("train.")]
-    apply_overrides(env_cfg, [s for s in args.set if not s.startswith("train.")])
-    apply_overrides(train_cfg, train_sets)
+    apply_overrides(env_cfg, [s for s in overrides if not s.startswith("train.")])
+    apply_overrides(train_cfg, [s[len("train."):] for s in overrides if s.startswith("train.")])
 
 
 def labelled(pairs: list[str], flag: str) -> dict[str, str]:

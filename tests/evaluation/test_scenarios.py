@@ -1,7 +1,5 @@
 """Each robustness disturbance happens as specified; the whole suite runs end to end on a few robots."""
 
-import argparse
-
 import mujoco
 import numpy as np
 import pytest
@@ -9,7 +7,7 @@ import torch
 
 from legged_gym.envs import task_registry
 from legged_gym.evaluation.robustness import STANDING, run_scenario, summary_line
-from legged_gym.evaluation.policies import load_exported
+from legged_gym.evaluation.policies import EnvSettings, PolicySource, load_exported
 from legged_gym.evaluation.scenarios import (SCENARIOS, Latency, OodSpeed, Payload, SidePush, SingleLegFailure,
                                              Slippery, SoftTerrain, Tunnel, VerticalStomp, robot_mass)
 from legged_gym.utils.runs import pretrained_policy_dir
@@ -117,10 +115,8 @@ def test_the_whole_suite_runs_and_reports_every_scenario(tmp_path):
 
 def test_the_soft_floor_sinks_a_standing_robot_4_cm():
     (condition,) = SoftTerrain().conditions()
-    args = argparse.Namespace(task="go2_sata", policy=str(pretrained_policy_dir("go2_sata")), num_envs=4, seed=1,
-                              sim_threads=1, experiment_name=None, run_name=None, set=[], load_run=None,
-                              checkpoint=-1, rl_device="cpu")
-    env, policy = load_exported(args, [*STANDING, *condition["overrides"]])
+    env, policy = load_exported(PolicySource.shipped("go2_sata"), EnvSettings(num_envs=4, seed=1, sim_threads=1),
+                                [*STANDING, *condition["overrides"]])
     scenario = SoftTerrain()
     scenario.setup(env, {}, np.random.default_rng(0))
     env.set_fixed_commands(torch.zeros(3))

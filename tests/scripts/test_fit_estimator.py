@@ -16,7 +16,7 @@ def fit_args(root, *extra):
 
 def test_fitting_lowers_the_estimate_error_on_the_collected_rollouts(log_root):
     args = fit_estimator.parse_args(fit_args(log_root))
-    env, runner, _ = policies.load_runner(args)
+    env, runner, _ = policies.load_runner(*policies.from_command_line(args))
     actor = runner.alg._raw_actor
     history, target = fit_estimator.collect(env, runner.get_inference_policy("cpu"), 0.5)
     before = (actor.estimate_velocity(history) - target).square().mean().item()
@@ -49,7 +49,7 @@ def test_unknown_run_is_a_clear_error(log_root, capsys):
 
 
 def export(log_root, out):
-    env, policy, _ = policies.load_policy(play.parse_args(fit_args(log_root)))
+    env, policy, _ = policies.load(*policies.from_command_line(play.parse_args(fit_args(log_root))))
     return play.export_policy(policy, env, out)
 
 

@@ -36,7 +36,7 @@ def test_plot_is_written(log_root, tmp_path):
 
 def test_exported_graphs_reproduce_the_pytorch_policy(log_root):
     args = play.parse_args(play_args(log_root))
-    env, policy, path = policies.load_policy(args)
+    env, policy, path = policies.load(*policies.from_command_line(args))
     export_dir = play.export_policy(policy, env, path.parent / "exported")
     for _ in range(5):
         obs, *_ = env.step(policy(env.get_observations()))
@@ -58,7 +58,7 @@ def test_exported_graphs_reproduce_the_pytorch_policy(log_root):
 
 def test_deploy_loop_agrees_with_play(log_root):
     args = play.parse_args(play_args(log_root, "--command", "1.0,0,0", "--num_envs", "1"))
-    env, policy, path = policies.load_policy(args)
+    env, policy, path = policies.load(*policies.from_command_line(args))
     export_dir = play.export_policy(policy, env, path.parent / "exported")
     summary = Summary(robots=1, seconds=3.0)
     args.seconds = 3.0
@@ -74,12 +74,12 @@ def test_playing_an_export_matches_playing_its_checkpoint(log_root):
         args = play.parse_args(play_args(log_root, "--command", "1.0,0,0", "--num_envs", "1", "--seconds", "1",
                                          "--set", "terrain.mesh_type=plane",
                                          *args))
-        env, policy = policies.load_exported(args) if args.policy else policies.load_policy(args)[:2]
+        env, policy = policies.load(*policies.from_command_line(args))[:2]
         summary = Summary(robots=1, seconds=1.0)
         play.run(env, policy, args, summary, {})
         return summary.figures()
     args = play.parse_args(play_args(log_root))
-    env, policy, path = policies.load_policy(args)
+    env, policy, path = policies.load(*policies.from_command_line(args))
     export_dir = play.export_policy(policy, env, path.parent / "exported")
     from_checkpoint, from_export = figures([]), figures(["--policy", str(export_dir)])
     assert from_export["vel"][0] == pytest.approx(from_checkpoint["vel"][0], abs=1e-3)
@@ -118,7 +118,7 @@ def test_deploy_without_export_is_a_clear_error(tmp_path, capsys):
 def test_evaluate_prints_the_protocol_line_for_an_export(log_root, capsys):
     from legged_gym.scripts import evaluate
     args = play.parse_args(play_args(log_root))
-    env, policy, path = policies.load_policy(args)
+    env, policy, path = policies.load(*policies.from_command_line(args))
     export_dir = play.export_policy(policy, env, path.parent / "exported")
     capsys.readouterr()
     assert evaluate.main(["--policy", str(export_dir), "--robots", "1", "--seconds", "0.5", "--sim_threads", "1"]) == 0
@@ -130,7 +130,7 @@ def test_evaluate_prints_the_protocol_line_for_an_export(log_root, capsys):
 
 @pytest.mark.parametrize("source", ["estimate", "simulator"])
 def test_only_the_estimate_source_makes_the_policy_depend_on_the_estimator(log_root, source):
-    env, runner, _ = policies.load_runner(play.parse_args(play_args(log_root)), velocity_source=source)
+    env, runner, _ = policies.load_runner(*policies.from_command_line(play.parse_args(play_args(log_root))), velocity_source=source)
     policy, obs = runner.get_inference_policy(runner.device), env.get_observations()
     with torch.no_grad():
         before = policy(obs).clone()

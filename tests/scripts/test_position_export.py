@@ -18,7 +18,7 @@ def args_for(root, *extra):
 
 
 def test_deploy_json_describes_the_pd_law_and_the_layout(position_log_root):
-    env, policy, path = policies.load_policy(args_for(position_log_root))
+    env, policy, path = policies.load(*policies.from_command_line(args_for(position_log_root)))
     export_dir = play.export_policy(policy, env, path.parent / "exported")
     spec = json.loads((export_dir / "deploy.json").read_text())
     a = spec["actuator"]
@@ -36,7 +36,7 @@ def test_deploy_json_describes_the_pd_law_and_the_layout(position_log_root):
 
 def test_deploy_loop_agrees_with_play_on_a_standing_pd_robot(position_log_root):
     args = args_for(position_log_root, "--command", "0.5,0,0", "--nominal", "--set", "terrain.mesh_type=plane")
-    env, policy, path = policies.load_policy(args)
+    env, policy, path = policies.load(*policies.from_command_line(args))
     export_dir = play.export_policy(policy, env, path.parent / "exported")
     args.seconds = 3.0
     summary = Summary(robots=1, seconds=3.0)

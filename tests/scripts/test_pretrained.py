@@ -37,8 +37,7 @@ def play_shipped(num_envs: int, overrides=(), task="go2_sata", command="1.0,0,0"
     """4 s of a shipped policy on flat ground at a fixed command: the env and play's summary."""
     args = play.parse_args(["--pretrained", "--task", task, "--num_envs", str(num_envs), "--sim_threads", "1",
                             "--command", command, "--seconds", "4", "--set", "terrain.mesh_type=plane"])
-    policies.resolve_pretrained(args)
-    env, policy = policies.load_exported(args, overrides)
+    env, policy = policies.load_exported(*policies.from_command_line(args), overrides)
     summary = Summary(robots=env.num_envs, seconds=args.seconds)
     play.run(env, policy, args, summary, {})
     return env, summary
