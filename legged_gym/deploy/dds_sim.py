@@ -1,27 +1,35 @@
 """A stand-in Go2 for rehearsing deploy_go2.py: the export's scene in MuJoCo behind `rt/lowstate` and
 `rt/lowcmd`, on the loopback interface only, the way Unitree's MuJoCo bridge stands in for the robot.
 
-Physics runs in real time at the scene's timestep, from the robot lying flat
+Physics runs at the scene's timestep, from the robot lying flat
 (hips +-0.1, thighs 1.45, calves -2.5 rad: SATA's start, and how README asks an
 owner to lay the robot down), or from the scene's `start` keyframe. The robot is
 held in that pose until the first `lowcmd`, as a training episode starts from
 it, so that every rehearsal starts alike however long deploy_go2 takes to come
 up (limp, the pose sinks 0.07 m and its joints move up to 0.7 rad over about
 4 s); `settle_s` first lets it lie limp for that long, as a robot laid down and left.
-A thread publishes `rt/lowstate` at 500 Hz (IMU orientation, gyroscope and
-accelerometer, and per motor q, dq and the torque applied). Every physics step
-applies the newest `lowcmd` per motor, tau + kp (q_cmd - q) + kd (dq_cmd - dq),
-clipped to the motor's range; a `lowcmd` with a wrong CRC is dropped, as the
-robot drops it.
+`rt/lowstate` carries the IMU orientation, gyroscope and accelerometer, and per
+motor q, dq and the torque applied; a physics step applies a `lowcmd` per motor,
+tau + kp (q_cmd - q) + kd (dq_cmd - dq), clipped to the motor's range; a
+`lowcmd` with a wrong CRC is dropped, as the robot drops it.
 
-Faults, to exercise deploy_go2's safety layer, `fault_at` seconds after the first lowcmd:
-`stale` stops publishing, `tilt` rolls the base 75 degrees, `joint` holds the
-FL calf 0.6 rad past its lower limit for 0.1 s.
+Real time, as the robot: a thread publishes lowstate at 500 Hz, and every 5 ms
+of the wall clock a physics step applies the newest lowcmd. Lockstep (`lockstep`,
+with deploy_go2.py --lockstep): publish the state of step k, wait for the lowcmd
+that answers it, apply it, step, publish step k + 1; the clock is simulated time
+(steps x dt). A loaded CPU cannot keep 200 Hz, and each late tick of deploy_go2
+is latency the policy was not trained with; lockstep checks the same messages,
+wiring and safety layer deterministically, whatever the CPU.
+
+Faults, to exercise deploy_go2's safety layer, `fault_at` seconds after the first lowcmd
+(simulated seconds in lockstep): `stale` stops publishing, `tilt` rolls the base
+75 degrees, `joint` holds the FL calf 0.6 rad past its lower limit for 0.1 s.
 """
 
 import threading
 import time
 from pathlib import Path
+from typing import Optional
 
 import mujoco
 import numpy as np
@@ -38,6 +46,14 @@ LOWSTATE_HZ = 500.0
 LYING = {"hip": 0.1, "thigh": 1.45, "calf": -2.5}  # [rad], left hips; right hips mirrored
 FAULTS = ("stale", "tilt", "joint")
 COMMANDED_S = 0.02
+# lockstep: a state whose lowcmd has not come is published again this often (deploy_go2 may not have subscribed yet,
+# or a message was lost); deploy_go2 answers each step's state once however often it comes
+REPUBLISH_S = 0.05
+
+
+def is_damping(cmd) -> bool:
+    """Damping mode on every motor: kd > 0, tau = 0."""
+    return all(m.kd > 0 and m.tau == 0 for m in cmd.motor_cmd[:12])
 
 
 def lying_pose(joint_names) -> np.ndarray:
@@ -47,12 +63,13 @@ def lying_pose(joint_names) -> np.ndarray:
 
 class DDSStandIn:
     def __init__(self, sdk, export_dir: Path, command, domain: int = 0, fault=None, fault_at: float = 2.0,
-                 lying: bool = True, settle_s: float = 0.0):
-        self.sdk, self.fault, self.fault_at = sdk, fault, fault_at
+                 lying: bool = True, settle_s: float = 0.0, lockstep: bool = False):
+        self.sdk, self.fault, self.fault_at, self.lockstep = sdk, fault, fault_at, lockstep
         spec = load_spec(export_dir)
         names = spec["joint_names"]
         self.model = mujoco.MjModel.from_xml_path(str(Path(export_dir) / spec["scene"]))
         self.data = mujoco.MjData(self.model)
+        self.dt, self.steps = self.model.opt.timestep, 0  # physics steps since the first lowcmd
         self._place_robot(spec, lying, settle_s)
         self.motors = sdk_motor_index(names)
         self.qadr = np.array([self.model.joint(n).qposadr[0] for n in names])
@@ -64,6 +81,7 @@ class DDSStandIn:
         self.command = np.asarray(command, dtype=np.float64)
         self.tau = np.zeros(len(names))
         self.lock = threading.Lock()
+        self.arrived = threading.Condition(self.lock)  # notified on each lowcmd
         self.cmd, self.cmd_time, self.received, self.dropped, self.published = None, -1.0, 0, 0, 0
         self.damping, self.cmd_damping = 0, False  # lowcmd in damping mode (kd > 0, tau = 0 on every motor)
         self.max_gap_s, self.last_published = 0.0, 0.0
@@ -98,12 +116,11 @@ class DDSStandIn:
             self.cmd, self.cmd_time = msg, time.monotonic()
             self.first_cmd_time = self.cmd_time if self.first_cmd_time is None else self.first_cmd_time
             self.received += 1
-            self.cmd_damping = all(msg.motor_cmd[i].kd > 0 and msg.motor_cmd[i].tau == 0 for i in self.motors)
+            self.cmd_damping = is_damping(msg)
             self.damping += self.cmd_damping
+            self.arrived.notify_all()
 
-    def _motor_torques(self) -> np.ndarray:
-        with self.lock:
-            cmd = self.cmd
+    def _motor_torques(self, cmd) -> np.ndarray:
         if cmd is None:
             return np.zeros(len(self.motors))
         m = [cmd.motor_cmd[i] for i in self.motors]
@@ -111,17 +128,22 @@ class DDSStandIn:
         tau = np.array([c.tau + c.kp * (c.q - qi) + c.kd * (c.dq - dqi) for c, qi, dqi in zip(m, q, dq)])
         return np.clip(tau, self.ctrl_range[:, 0], self.ctrl_range[:, 1])
 
+    def _publish(self, tick: int) -> None:
+        """The current state as lowstate `tick`, unless the stale fault is due."""
+        if self.fault == "stale" and self._fault_due():
+            return
+        with self.lock:
+            self._fill_lowstate(self.state_msg, tick)
+        self.pub.Write(self.state_msg)
+        now = time.monotonic()
+        if self.published:
+            self.max_gap_s = max(self.max_gap_s, now - self.last_published)
+        self.published, self.last_published = self.published + 1, now
+
     def _publish_loop(self) -> None:
         period, t0, k = 1.0 / LOWSTATE_HZ, time.monotonic(), 0
         while not self.stop.is_set():
-            if not (self.fault == "stale" and self._fault_due()):
-                with self.lock:
-                    self._fill_lowstate(self.state_msg, k)
-                self.pub.Write(self.state_msg)
-                now = time.monotonic()
-                if self.published:
-                    self.max_gap_s = max(self.max_gap_s, now - self.last_published)
-                self.published, self.last_published = self.published + 1, now
+            self._publish(k)
             k += 1
             time.sleep(max(0.0, t0 + k * period - time.monotonic()))
 
@@ -136,11 +158,16 @@ class DDSStandIn:
             s = msg.motor_state[i]
             s.q, s.dq, s.tau_est = float(state.q[j]), float(state.qdot[j]), float(self.tau[j])
 
-    def _fault_due(self, within_s: float = float("inf")) -> bool:
-        """Whether the fault's time has come (and not passed by within_s); its clock starts at the first lowcmd."""
+    def _since_first_cmd(self) -> Optional[float]:
+        """[s] since the first lowcmd, simulated in lockstep, on the wall clock in real time; None before it."""
         if self.first_cmd_time is None:
-            return False
-        return 0.0 <= time.monotonic() - self.first_cmd_time - self.fault_at < within_s
+            return None
+        return self.steps * self.dt if self.lockstep else time.monotonic() - self.first_cmd_time
+
+    def _fault_due(self, within_s: float = float("inf")) -> bool:
+        """Whether the fault's time has come (and not passed by within_s)."""
+        elapsed = self._since_first_cmd()
+        return elapsed is not None and 0.0 <= elapsed - self.fault_at < within_s
 
     def _inject(self) -> None:
         if self.fault == "tilt" and self._fault_due() and not self.tilted:
@@ -153,29 +180,57 @@ class DDSStandIn:
             self.data.qpos[calf.qposadr[0]] = calf.range[0] - 0.6
 
     def run(self, seconds: float) -> Summary:
-        """Real-time physics once the first lowcmd has come, until `seconds` after the start (or `stop`); the
-        summary of what the robot did in torque mode (its newest lowcmd younger than COMMANDED_S, not damping)."""
-        dt = self.model.opt.timestep
-        summary, falls = Summary(robots=1), FallDetector(1, dt)
+        """Physics once the first lowcmd has come, until `seconds` after the start (simulated seconds in lockstep)
+        or `stop`; the summary of what the robot did in torque mode (not damping; in real time, its newest lowcmd
+        younger than COMMANDED_S)."""
+        summary, falls = Summary(robots=1), FallDetector(1, self.dt)
+        (self._run_lockstep if self.lockstep else self._run_real_time)(seconds, summary, falls)
+        summary.falls, summary.seconds = falls.count, len(summary.cmd) * self.dt
+        return summary
+
+    def _run_real_time(self, seconds: float, summary: Summary, falls: FallDetector) -> None:
         publisher = threading.Thread(target=self._publish_loop, daemon=True)
         publisher.start()
         t0, k = time.monotonic(), 0
         while not self.stop.is_set() and time.monotonic() - t0 < seconds:
-            tau = self._motor_torques()
             with self.lock:
-                self._inject()
-                self.tau = tau
-                self.data.ctrl[self.actuators] = tau
+                tau = self._motor_torques(self.cmd)
                 if self.first_cmd_time is not None:
-                    mujoco.mj_step(self.model, self.data)
+                    self._step(tau)
             if time.monotonic() - self.cmd_time < COMMANDED_S and not self.cmd_damping:
                 self._record(summary, falls, tau)
             k += 1
-            time.sleep(max(0.0, t0 + k * dt - time.monotonic()))
+            time.sleep(max(0.0, t0 + k * self.dt - time.monotonic()))
         self.stop.set()
         publisher.join(timeout=1.0)
-        summary.falls, summary.seconds = falls.count, len(summary.cmd) * dt
-        return summary
+
+    def _run_lockstep(self, seconds: float, summary: Summary, falls: FallDetector) -> None:
+        while self.steps * self.dt < seconds and (cmd := self._await_lowcmd(self.steps)) is not None:
+            tau = self._motor_torques(cmd)
+            with self.lock:
+                self._step(tau)
+            if not is_damping(cmd):
+                self._record(summary, falls, tau)
+
+    def _await_lowcmd(self, tick: int):
+        """Publishes the state as lowstate `tick` and returns the lowcmd that answers it, the first received after
+        it, publishing it again every REPUBLISH_S until one comes; None once `stop` is set."""
+        with self.lock:
+            before = self.received
+        while not self.stop.is_set():
+            self._publish(tick)
+            with self.arrived:
+                if self.arrived.wait_for(lambda: self.received > before, REPUBLISH_S):
+                    return self.cmd
+        return None
+
+    def _step(self, tau: np.ndarray) -> None:
+        """One physics step with the motors' torques `tau` (and the fault, when due); the caller holds `lock`."""
+        self._inject()
+        self.tau = tau
+        self.data.ctrl[self.actuators] = tau
+        mujoco.mj_step(self.model, self.data)
+        self.steps += 1
 
     def _record(self, summary: Summary, falls: FallDetector, tau: np.ndarray) -> None:
         d = self.data

@@ -1,4 +1,10 @@
-"""The loopback rehearsal: go2_dds_sim.py and deploy_go2.py as two processes, the way a robot owner runs them."""
+"""The loopback rehearsal: go2_dds_sim.py and deploy_go2.py as two processes, the way a robot owner runs them.
+
+In real time (the default, `rehearse_go2.py`'s table) or in lockstep (`lockstep`, the tests): both processes
+with --lockstep, the physics stepped once per lowcmd. A loaded CPU cannot keep deploy_go2's 200 Hz, and its
+late ticks are latency that trips the policy; lockstep checks the same DDS messages, CRC, motor order, safety
+layer and controller deterministically, and should equal deploy_mujoco's lockstep rollout but for float32.
+"""
 
 import os
 import re
@@ -65,17 +71,28 @@ class Rehearsal:
         return int(re.search(r"falls: (\d+) of", self.sim_out).group(1))
 
 
-def rehearse(export_dir: Path, command, seconds: float, fault=None, fault_at: float = 2.0, domain: int = 0,
-             deploy_args=()) -> Rehearsal:
+def own_domain() -> int:
+    """A DDS domain of this process's own (1-200, by its pid): two rehearsals on one domain hear each other (one's
+    stand-in steps on the other's lowcmd, and its deploy_go2 reads both stand-ins), as when two test runs share
+    a machine."""
+    return 1 + os.getpid() % 200
+
+
+def rehearse(export_dir: Path, command, seconds: float, fault=None, fault_at: float = 2.0, domain=None,
+             deploy_args=(), lockstep: bool = False) -> Rehearsal:
+    """`domain`: by default this process's own (`own_domain`)."""
+    domain = own_domain() if domain is None else domain
     cmd = ",".join(str(c) for c in command)
-    sim_args = ["--policy", str(export_dir), "--domain", str(domain), "--seconds", str(seconds + 120), "--command", cmd]
+    pacing = ["--lockstep"] if lockstep else []
+    sim_args = ["--policy", str(export_dir), "--domain", str(domain), "--seconds", str(seconds + 120), "--command", cmd,
+                *pacing]
     if fault:
         sim_args += ["--fault", fault, "--fault_at", str(fault_at)]
     sim, first = start_stand_in(sim_args)
     try:
         deploy = subprocess.run([sys.executable, str(SCRIPTS / "deploy_go2.py"), "--policy", str(export_dir),
                                  "--net", "lo", "--domain", str(domain), "--seconds", str(seconds), "--command", cmd,
-                                 *deploy_args], capture_output=True, text=True, timeout=seconds + 60,
+                                 *pacing, *deploy_args], capture_output=True, text=True, timeout=seconds + 60,
                                 preexec_fn=own_core("deploy"))
         sim.send_signal(signal.SIGINT)  # Ctrl-C ends the stand-in once deploy_go2 has exited
         sim_out = first + sim.communicate(timeout=30)[0]
@@ -87,13 +104,13 @@ def rehearse(export_dir: Path, command, seconds: float, fault=None, fault_at: fl
 TRACKING_COMMANDS = ([0.5, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0])
 
 
-def tracking_rows(export_dir: Path, seconds: float, commands=TRACKING_COMMANDS) -> list[str]:
-    """One markdown row per command: the rehearsal, and deploy_mujoco in lockstep and with one substep of
-    latency; the tracked component (vx, or yaw for a turn) and mean |tau|."""
+def tracking_rows(export_dir: Path, seconds: float, commands=TRACKING_COMMANDS, lockstep: bool = False) -> list[str]:
+    """One markdown row per command: the rehearsal (real time, or `lockstep`), and deploy_mujoco in lockstep and
+    with one substep of latency; the tracked component (vx, or yaw for a turn) and mean |tau|."""
     rows = []
     for command in commands:
         axis = 2 if command[2] else 0
-        run = rehearse(export_dir, command, seconds)
+        run = rehearse(export_dir, command, seconds, lockstep=lockstep)
         trip = next((ln.split(": ", 1)[1] for ln in run.deploy_out.splitlines() if ln.startswith("safety:")), "?")
         cells = [f"{run.figure('achieved')[axis]:.3f}", f"{run.figure('torque |tau|')[0]:.2f}"]
         for latency in (0, 1):

@@ -5,6 +5,10 @@ the policy orders its joints as deploy.json's `joint_names` (FL, FR, RL, RR).
 Low-level torque mode: every motor in servo mode with kp = kd = 0 and the
 torque in `tau`; damping mode: kp = 0, kd > 0, tau = 0. The robot ignores a
 `lowcmd` whose CRC is wrong.
+
+`Go2Link.latest` is the newest reading (the real-time loop's); `Go2Link.wait_for_new`
+waits for a reading of a tick it has not returned yet (the lockstep loop's, against
+go2_dds_sim.py --lockstep).
 """
 
 import struct
@@ -13,6 +17,7 @@ import threading
 import time
 import types
 from dataclasses import dataclass
+from typing import Optional
 
 import numpy as np
 
@@ -110,8 +115,8 @@ class Go2Link:
         self.sdk = sdk
         self.motors = sdk_motor_index(joint_names)
         sdk.channel.ChannelFactoryInitialize(domain, interface)
-        self._lock = threading.Lock()
-        self._reading = None
+        self._arrived = threading.Condition()
+        self._reading, self._answered_tick = None, None
         self.received, self.max_gap_s = 0, 0.0
         self._sub = sdk.channel.ChannelSubscriber("rt/lowstate", sdk.LowState_)
         self._sub.Init(self._on_lowstate, 10)
@@ -125,14 +130,27 @@ class Go2Link:
 
     def _on_lowstate(self, msg) -> None:
         now = time.monotonic()
-        with self._lock:
+        with self._arrived:
             if self._reading is not None:
                 self.max_gap_s = max(self.max_gap_s, now - self._reading.received)
             self._reading = Reading(msg, now)
             self.received += 1
+            self._arrived.notify_all()
 
     def latest(self):
-        with self._lock:
+        with self._arrived:
+            return self._reading
+
+    def wait_for_new(self, timeout_s: float) -> Optional[Reading]:
+        """The newest reading once its `tick` differs from the last one this returned, or None after timeout_s.
+        go2_dds_sim.py in lockstep republishes a state whose lowcmd is late; answering it twice would put a
+        second lowcmd in flight, one state behind, for the rest of the run."""
+        with self._arrived:
+            fresh = self._arrived.wait_for(
+                lambda: self._reading is not None and self._reading.msg.tick != self._answered_tick, timeout_s)
+            if not fresh:
+                return None
+            self._answered_tick = self._reading.msg.tick
             return self._reading
 
     def wait_for_state(self, timeout_s: float) -> Reading:

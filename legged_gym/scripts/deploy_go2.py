@@ -13,6 +13,11 @@ limits, a base tilt over 60 degrees, or Ctrl-C (see legged_gym/deploy/safety.py)
 `--dry_run` reads the robot and runs the policy but sends nothing. On exit it
 prints loop-timing statistics and what, if anything, tripped the safety layer.
 Exit status: 0, or 3 when a trigger other than Ctrl-C engaged damping mode.
+
+`--lockstep`, against `go2_dds_sim.py --lockstep` only: each tick answers the
+stand-in's next lowstate instead of the wall clock's 5 ms, and the stand-in steps
+its physics once per lowcmd; the same messages, safety layer and controller, but
+deterministic, where a loaded CPU cannot keep 200 Hz (legged_gym/deploy/robot_loop.py).
 """
 
 import argparse
@@ -42,6 +47,8 @@ def parse_args(argv=None):
     p.add_argument("--command", type=parse_command, default=[0.0, 0.0, 0.0], help="vx,vy,yaw (default 0,0,0)")
     p.add_argument("--seconds", type=float, default=60.0, help="torque mode for this long, then damping")
     p.add_argument("--dry_run", action="store_true", help="read the robot and run the policy; send no lowcmd")
+    p.add_argument("--lockstep", action="store_true",
+                   help="pace by go2_dds_sim.py --lockstep's lowstate instead of the wall clock (needs --net lo)")
     p.add_argument("--release_sport_mode", action="store_true",
                    help="switch off Unitree's sport-mode service first (it sends lowcmd of its own)")
     d = SafetyCfg()
@@ -49,7 +56,11 @@ def parse_args(argv=None):
     p.add_argument("--joint_margin", type=float, default=d.joint_margin, help="[rad] beyond the joint limits")
     p.add_argument("--max_tilt_deg", type=float, default=d.max_tilt_deg)
     p.add_argument("--damping", type=float, default=d.damping, help="kd [N m s/rad] in damping mode")
-    return p.parse_args(argv)
+    args = p.parse_args(argv)
+    if args.lockstep and (args.net != "lo" or args.dry_run):
+        p.error("--lockstep paces the run by go2_dds_sim.py --lockstep's lowstate: use it with --net lo, "
+                "without --dry_run")
+    return args
 
 
 def main(argv=None) -> int:
@@ -70,7 +81,7 @@ def main(argv=None) -> int:
                                        max_tilt_deg=args.max_tilt_deg, damping=args.damping), controller.spec)
         print(f"{export_dir}: {controller.spec['task']} at {1 / controller.sim_dt:.0f} Hz on {args.net}, "
               f"command {args.command}{', dry run' if args.dry_run else ''}", flush=True)
-        result = run(controller, link, safety, args.command, args.seconds, stop)
+        result = run(controller, link, safety, args.command, args.seconds, stop, args.lockstep)
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2

@@ -7,6 +7,11 @@ Runs in real time until --seconds pass or Ctrl-C, then prints what the robot
 did in play.py's table (`--command` is only the reference for its tracking
 rows). `--fault stale|tilt|joint --fault_at S` exercises deploy_go2's safety
 layer (legged_gym/deploy/dds_sim.py says what each does).
+
+`--lockstep` (with deploy_go2.py --lockstep) steps the physics once per lowcmd,
+each answering the state published before it, and counts simulated seconds: the
+same messages and safety layer, deterministic where a loaded CPU cannot keep
+200 Hz and late ticks would add latency the policy was not trained with.
 """
 
 import argparse
@@ -28,7 +33,7 @@ def main(argv=None) -> int:
     source.add_argument("--policy", help="an exported policy folder: its scene.xml and start keyframe")
     source.add_argument("--pretrained", metavar="TASK", help="the policy shipped for TASK in resources/policies/")
     p.add_argument("--domain", type=int, default=0, help="DDS domain id (default 0)")
-    p.add_argument("--seconds", type=float, default=60.0)
+    p.add_argument("--seconds", type=float, default=60.0, help="how long to run (simulated seconds in lockstep)")
     p.add_argument("--command", type=parse_command, default=[0.0, 0.0, 0.0],
                    help="the command deploy_go2 was given, for the tracking rows of the summary")
     p.add_argument("--start", choices=("lying", "keyframe"), default="lying",
@@ -38,18 +43,20 @@ def main(argv=None) -> int:
                         "held in the start pose until the first lowcmd, as training starts an episode")
     p.add_argument("--fault", choices=FAULTS)
     p.add_argument("--fault_at", type=float, default=2.0, help="[s] after the first lowcmd, when the fault starts")
+    p.add_argument("--lockstep", action="store_true",
+                   help="one physics step per lowcmd, on simulated time (with deploy_go2.py --lockstep)")
     args = p.parse_args(argv)
     sys.setswitchinterval(REALTIME_SWITCH_S)
     try:
         export_dir = pretrained_policy_dir(args.pretrained) if args.pretrained else Path(args.policy)
         sim = DDSStandIn(import_sdk(), export_dir, args.command, args.domain, args.fault, args.fault_at,
-                         lying=args.start == "lying", settle_s=args.settle_s)
+                         lying=args.start == "lying", settle_s=args.settle_s, lockstep=args.lockstep)
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: sim.stop.set())
-    print(f"go2_dds_sim: {export_dir} on lo, domain {args.domain}", flush=True)
+    print(f"go2_dds_sim: {export_dir} on lo, domain {args.domain}{', lockstep' if args.lockstep else ''}", flush=True)
     summary = sim.run(args.seconds)
     print(summary.table(internals=False) if summary.cmd else "no lowcmd in torque mode: nothing to summarize")
     print(f"lowcmd: {sim.received} received ({sim.damping} in damping mode), {sim.dropped} dropped for a bad CRC; "

@@ -7,7 +7,11 @@ go2_dds_sim.py (the nominal robot: Unitree's masses, no randomization) and
 deploy_go2.py on the loopback interface, and prints the achieved velocity of
 the commanded component (after the first 2 s) and the mean |tau| the robot
 received, beside deploy_mujoco.py's figures in lockstep and with one physics
-substep of latency. Needs both cores: run nothing else meanwhile.
+substep of latency. In real time by default, as on the robot: it needs both
+cores, run nothing else meanwhile (a late tick is latency, and trips the policy
+on a loaded CPU). `--lockstep` runs both processes in lockstep instead (one
+physics step per lowcmd, deterministic on any CPU, as the tests do): its
+figures should equal deploy_mujoco's lockstep ones but for float32 rounding.
 """
 
 import argparse
@@ -25,12 +29,13 @@ def main(argv=None) -> int:
     source.add_argument("--policy", nargs="+", help="exported policy folders")
     source.add_argument("--pretrained", metavar="TASK", nargs="+", help="policies shipped in resources/policies/")
     p.add_argument("--seconds", type=float, default=10.0)
+    p.add_argument("--lockstep", action="store_true", help="both processes in lockstep instead of real time")
     args = p.parse_args(argv)
     try:
         dirs = [pretrained_policy_dir(t) for t in args.pretrained] if args.pretrained else map(Path, args.policy)
         print(TABLE_HEADER, flush=True)
         for export_dir in dirs:
-            for row in tracking_rows(export_dir, args.seconds):
+            for row in tracking_rows(export_dir, args.seconds, lockstep=args.lockstep):
                 print(row, flush=True)
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)

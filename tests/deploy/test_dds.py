@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from legged_gym.deploy import sim2sim
-from legged_gym.deploy.rehearsal import SCRIPTS, Rehearsal, own_core, rehearse, start_stand_in
+from legged_gym.deploy.rehearsal import SCRIPTS, Rehearsal, own_core, own_domain, rehearse, start_stand_in
 from legged_gym.deploy.unitree import import_sdk, lowcmd_crc, sdk_motor_index
 from legged_gym.utils.config import ConfigError
 from legged_gym.utils.runs import pretrained_policy_dir
@@ -36,24 +36,6 @@ def dds(sdk):
                            capture_output=True, text=True, timeout=60)
     if probe.returncode != 0:
         pytest.skip(f"DDS cannot start on lo: {(probe.stderr.strip().splitlines() or ['?'])[-1]}")
-
-
-def policy_tripped(deploy_out: str, expected: str = "") -> bool:
-    """Whether the safety layer damped the robot other than as the test expects (`expected`: a pattern of
-    "<time> s: <reason>", so that a tilt of the policy's own before the tilt fault counts as the policy's)."""
-    trip = re.search(r"safety: damping mode at ([\d.]+ s: .*)", deploy_out)
-    return trip is not None and not (expected and re.search(expected, trip.group(1)))
-
-
-def retried(attempt, expected: str = "", tries: int = 3) -> Rehearsal:
-    """`attempt()` (a rehearsal's output), again when the policy itself tripped the safety layer: about one
-    rehearsal in six on a slow 2-core CPU, in its stand-up or walk (README, Deploy on a Go2). Wiring faults
-    (joint order, CRC, the observation) trip or fail on every try."""
-    for _ in range(tries):
-        run = attempt()
-        if not policy_tripped(run.deploy_out, expected):
-            break
-    return run
 
 
 def damping_commands(run) -> int:
@@ -81,57 +63,83 @@ def test_dds_lowcmd_crc_equals_the_sdks_own(sdk, monkeypatch):
     assert lowcmd_crc(cmd) == reference.Crc(cmd)
 
 
-def test_dds_rehearsal_walks_and_agrees_with_deploy_mujoco(dds):
-    # 0.5 m/s: at 1 m/s go2_sata trips the joint limits in some rehearsals on a slow 2-core CPU (README, Deploy)
-    run = retried(lambda: rehearse(POLICY, [0.5, 0.0, 0.0], 6.0))
+def within(value: float, reference: float, rel: float) -> bool:
+    return abs(value - reference) <= rel * abs(reference)
+
+
+# Walking is chaotic: rounding the lowstate to float32 moves vx by up to 4 % (deploy_mujoco's lockstep loop with
+# the soft start and float32 sensors perturbed by 1e-7: vx 0.85-0.91, |tau| 6.62-6.69 over 10 runs at 1 m/s), and
+# deploy_go2's soft start, which deploy_mujoco lacks, lowers mean |tau| by 4 % (6.92 -> 6.67). One substep of
+# latency raises it by 22 % (8.45).
+LOCKSTEP_REL = 0.08
+
+
+def test_dds_lockstep_rehearsal_walks_as_deploy_mujoco_in_lockstep(dds):
+    run = rehearse(POLICY, [1.0, 0.0, 0.0], 6.0, lockstep=True)
     assert run.deploy_rc == 0, run.deploy_out
     ticks = int(re.search(r"loop timing: (\d+) ticks at 200 Hz", run.deploy_out).group(1))
-    assert "no trigger" in run.deploy_out and abs(ticks - 1400) <= 2  # 6 s of torque mode, 1 s of damping
-    assert "0 dropped for a bad CRC" in run.sim_out
-    assert 150 < damping_commands(run) < 260  # the 1 s of damping mode that ends every run
+    assert "no trigger" in run.deploy_out and ticks == 1401, run.deploy_out  # 6 s of torque mode, 1 s of damping
+    assert "0 dropped for a bad CRC" in run.sim_out and "falls: 0 of 1 robots in 6.0 s" in run.sim_out, run.sim_out
+    assert damping_commands(run) == 201  # the 1 s of damping mode that ends every run
     vx, tau = run.figure("achieved")[0], run.figure("torque |tau|")[0]
-    # the stand-in's torques land 0 to 1 physics substep late, between deploy_mujoco's lockstep and latency 1;
-    # the 20 % band still excludes 2 substeps (vx 0.08, |tau| 11.5 against 0.37-0.39 and 5.5-7.3)
-    bounds = [sim2sim.rollout(POLICY, [0.5, 0.0, 0.0], 6.0, latency_substeps=n).figures() for n in (0, 1)]
-    for value, key in ((vx, "vel"), (tau, "tau_mean")):
-        ends = [b[key][0] if key == "vel" else b[key] for b in bounds]
-        assert 0.8 * min(ends) <= value <= 1.2 * max(ends), (key, value, ends)
+    lockstep, latency_1 = (sim2sim.rollout(POLICY, [1.0, 0.0, 0.0], 6.0, latency_substeps=n).figures() for n in (0, 1))
+    assert within(vx, lockstep["vel"][0], LOCKSTEP_REL), (vx, lockstep["vel"][0])
+    assert within(tau, lockstep["tau_mean"], LOCKSTEP_REL), (tau, lockstep["tau_mean"])
+    # a stand-in that applied each lowcmd one physics step late would be latency 1, which the band excludes
+    assert not within(latency_1["tau_mean"], lockstep["tau_mean"], LOCKSTEP_REL), latency_1["tau_mean"]
+
+
+def trip_time(deploy_out: str) -> float:
+    return float(re.search(r"safety: damping mode at ([\d.]+) s", deploy_out).group(1))
 
 
 @pytest.mark.parametrize("fault, reason", [("stale", "stale lowstate"), ("tilt", "base tilted"),
                                            ("joint", "joint FL_calf_joint")])
-def test_dds_fault_puts_the_robot_in_damping_mode(dds, fault, reason):
-    run = retried(lambda: rehearse(POLICY, [0.0, 0.0, 0.0], 4.0, fault=fault, fault_at=2.0),
-                  expected=rf"^2\.\d+ s: {re.escape(reason)}")
+def test_dds_fault_puts_the_robot_in_damping_mode_when_it_happens(dds, fault, reason):
+    run = rehearse(POLICY, [0.0, 0.0, 0.0], 4.0, fault=fault, fault_at=2.0, lockstep=True)
     assert run.deploy_rc == 3, run.deploy_out + run.sim_out
-    assert "damping mode at 2." in run.deploy_out and reason in run.deploy_out, run.deploy_out
-    if fault != "stale":  # damping from 2 s to the end of the 4 s run, and the 1 s after it
-        assert damping_commands(run) > 400, run.sim_out
+    assert reason in run.deploy_out and 2.0 <= trip_time(run.deploy_out) <= 2.01, run.deploy_out
+    # damping mode from 2 s to the end of the 4 s run, and the 1 s after it; once lowstate is stale, deploy_go2
+    # sends by the wall clock, and a starved stand-in may drop some of those
+    assert abs(damping_commands(run) - 600) <= (100 if fault == "stale" else 2), run.sim_out
 
 
 def ctrl_c_after(seconds: float) -> Rehearsal:
-    """deploy_go2 against the stand-in, Ctrl-C after `seconds`."""
-    sim, _ = start_stand_in(["--policy", str(POLICY), "--seconds", "60"])
+    """deploy_go2 against the stand-in, both in lockstep, Ctrl-C after `seconds` of the wall clock."""
+    both = ["--policy", str(POLICY), "--domain", str(own_domain()), "--seconds", "600", "--lockstep"]
+    sim, first_sim = start_stand_in(both)
     try:
-        deploy = subprocess.Popen([sys.executable, str(SCRIPTS / "deploy_go2.py"), "--policy", str(POLICY),
-                                   "--net", "lo", "--seconds", "60"], stdout=subprocess.PIPE,
-                                  stderr=subprocess.STDOUT, text=True, preexec_fn=own_core("deploy"))
-        deadline = time.monotonic() + 60
+        deploy = subprocess.Popen([sys.executable, str(SCRIPTS / "deploy_go2.py"), *both, "--net", "lo"],
+                                  stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                                  preexec_fn=own_core("deploy"))
         first = deploy.stdout.readline()  # printed once the controller and DDS are up
-        assert "go2_sata at 200 Hz on lo" in first and time.monotonic() < deadline
+        assert "go2_sata at 200 Hz on lo" in first, first
         time.sleep(seconds)
         deploy.send_signal(signal.SIGINT)
-        out = first + deploy.communicate(timeout=30)[0]
-        return Rehearsal(sim_out="", deploy_out=out, deploy_rc=deploy.returncode)
+        out = first + deploy.communicate(timeout=60)[0]
+        sim.send_signal(signal.SIGINT)
+        return Rehearsal(first_sim + sim.communicate(timeout=30)[0], out, deploy.returncode)
     finally:
         sim.kill()
 
 
-def test_dds_ctrl_c_damps_then_exits_with_timing(dds):
-    run = retried(lambda: ctrl_c_after(2.0), expected="Ctrl-C")
+def test_dds_ctrl_c_damps_for_a_second_then_exits_with_timing(dds):
+    run = ctrl_c_after(3.0)
     assert run.deploy_rc == 0, run.deploy_out
-    assert "safety: damping mode at" in run.deploy_out and "Ctrl-C" in run.deploy_out
+    assert "safety: damping mode at" in run.deploy_out and "Ctrl-C" in run.deploy_out, run.deploy_out
     assert "loop timing:" in run.deploy_out
+    # lockstep: 1 s is 200 ticks, or 201 as t - t_ctrl_c > 1 s rounds at the tick Ctrl-C came
+    assert damping_commands(run) in (200, 201), run.sim_out
+
+
+def test_dds_real_time_rehearsal_talks_over_dds(dds):
+    # real time on a loaded CPU may trip the safety layer (late ticks are latency; README, Deploy on a Go2): this
+    # checks the two processes talk at 200 Hz, not that the robot walks
+    run = rehearse(POLICY, [0.0, 0.0, 0.0], 2.0)
+    assert run.deploy_rc in (0, 3), run.deploy_out
+    assert "loop timing:" in run.deploy_out and "safety:" in run.deploy_out, run.deploy_out
+    received = int(re.search(r"lowcmd: (\d+) received", run.sim_out).group(1))
+    assert received >= 500 and "0 dropped for a bad CRC" in run.sim_out, run.sim_out  # 2 s of torque, 1 s of damping
 
 
 def test_rehearsal_puts_the_stand_in_and_the_controller_on_different_cores():
