@@ -1,23 +1,13 @@
 """An exported policy with its observation and actuator: what runs on the robot side, one robot."""
 
-import json
 from pathlib import Path
 
 import numpy as np
 import torch
 
 from legged_gym.deploy.actuators import make_actuator
-from legged_gym.deploy.observation import ActuatorState, ObservationBuilder, RobotState, check_format
-from legged_gym.utils.errors import ConfigError
-
-
-def load_spec(export_dir: Path) -> dict:
-    path = Path(export_dir) / "deploy.json"
-    if not path.is_file():
-        raise ConfigError(f"{export_dir} has no deploy.json; export a policy with play.py first.")
-    spec = json.loads(path.read_text())
-    check_format(spec, path)
-    return spec
+from legged_gym.deploy.observation import ActuatorState, ObservationBuilder, RobotState
+from legged_gym.deploy.spec import load_spec, trained_latency_ms
 
 
 class Controller:
@@ -33,7 +23,7 @@ class Controller:
         self.sim_dt = c["sim_dt"]
         self.substeps = max(int(round(1.0 / (c["policy_frequency"] * self.sim_dt))), 1)
         self.action_clip = c["action_clip"]
-        self.trained_latency_ms = tuple(c["latency"]["trained_ms"])
+        self.trained_latency_ms = trained_latency_ms(self.spec)
         self._warm_up()
         self.reset()
 

@@ -34,13 +34,13 @@ from typing import Optional
 import mujoco
 import numpy as np
 
-from legged_gym.deploy.controller import load_spec
+from legged_gym.deploy.spec import load_spec
 from legged_gym.deploy.observation import body_frame, projected_gravity
 from legged_gym.deploy.sim2sim import read_sensors
 from legged_gym.deploy.unitree import lowcmd_crc, sdk_motor_index
-from legged_gym.utils.export import start_qpos
-from legged_gym.evaluation.falls import FallDetector
-from legged_gym.evaluation.summary import Summary
+from legged_gym.deploy.export import start_qpos
+from legged_gym.metrics.falls import FallDetector
+from legged_gym.metrics.summary import Summary
 
 LOWSTATE_HZ = 500.0
 LYING = {"hip": 0.1, "thigh": 1.45, "calf": -2.5}  # [rad], left hips; right hips mirrored

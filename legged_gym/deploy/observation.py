@@ -1,6 +1,6 @@
 """The policy's two inputs built from deploy.json alone, as a robot computes them every policy step.
 
-deploy.json (format_version 3) lists each observation and history entry with
+deploy.json (`spec.py`) lists each observation and history entry with
 its `source`; this module maps a source to the quantity it names, scales it,
 concatenates the entries in order and clips the observation. The history
 keeps the newest frame last, starts as copies of the first frame, gets the
@@ -14,7 +14,6 @@ import numpy as np
 
 from legged_gym.utils.errors import ConfigError
 
-FORMAT_VERSION = 3  # 3: control.latency, the latency range the policy was trained with
 
 
 @dataclass
@@ -53,13 +52,6 @@ def source_values(state: RobotState, own: ActuatorState, cmd: np.ndarray, q_defa
     return {"imu.gyroscope": state.gyro, "imu.quaternion": projected_gravity(state.quat),
             "imu.accelerometer": state.acc, "joints.position": state.q - q_default, "joints.velocity": state.qdot,
             "command": cmd, "actuator.tau": own.tau, "actuator.zeta": own.zeta, "policy.action": own.action}
-
-
-def check_format(spec: dict, where) -> None:
-    version = spec.get("format_version", 1)
-    if version != FORMAT_VERSION:
-        raise ConfigError(f"{where} is deploy.json format {version}; this code reads format {FORMAT_VERSION}. "
-                          "Export the policy again with play.py.")
 
 
 class ObservationBuilder:

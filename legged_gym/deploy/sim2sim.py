@@ -12,8 +12,8 @@ import numpy as np
 
 from legged_gym.deploy.controller import Controller
 from legged_gym.deploy.observation import RobotState, body_frame, projected_gravity
-from legged_gym.evaluation.falls import FallDetector
-from legged_gym.evaluation.summary import Summary
+from legged_gym.metrics.falls import FallDetector
+from legged_gym.metrics.summary import Summary
 
 
 def read_sensors(model: mujoco.MjModel, data: mujoco.MjData, qadr, dadr) -> RobotState:

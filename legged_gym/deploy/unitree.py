@@ -22,7 +22,7 @@ from typing import Optional
 import numpy as np
 
 from legged_gym.deploy.observation import RobotState
-from legged_gym.utils.config import ConfigError
+from legged_gym.utils.errors import ConfigError
 
 SDK_LEGS = ("FR", "FL", "RR", "RL")
 SDK_PARTS = ("hip", "thigh", "calf")

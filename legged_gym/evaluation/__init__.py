@@ -1,1 +1,2 @@
-"""Evaluation: where policies come from, when robots fall, what a rollout reports."""
+"""Evaluation: where policies come from, the conditions they run at, the protocol, the robustness suite and the
+ablation."""

@@ -15,7 +15,7 @@ import numpy as np
 import torch
 from tqdm import tqdm
 
-from legged_gym.evaluation.falls import FallDetector
+from legged_gym.metrics.falls import FallDetector
 from legged_gym.evaluation.gait import coherent, foot_contacts, gait_figures
 
 SPEED_TEST = (1.5, 1.8)  # [m/s] the paper's Fig. 5b

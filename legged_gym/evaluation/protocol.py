@@ -12,7 +12,7 @@ import time
 import numpy as np
 import torch
 
-from legged_gym.evaluation.falls import STAND_HEIGHT, FallDetector
+from legged_gym.metrics.falls import STAND_HEIGHT, FallDetector
 from legged_gym.utils.progress import progress
 
 COMMANDS = [(0.0, 0, 0), (0.5, 0, 0), (1.0, 0, 0), (1.5, 0, 0), (0, -0.3, 0), (0, 0.3, 0), (0, 0, -1.0), (0, 0, 1.0)]

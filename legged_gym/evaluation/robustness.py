@@ -19,7 +19,7 @@ import mujoco
 import numpy as np
 import torch
 
-from legged_gym.evaluation.falls import FallDetector
+from legged_gym.metrics.falls import FallDetector
 from legged_gym.robots.go2 import QDOT_LIMIT
 from legged_gym.utils.progress import progress
 

@@ -33,7 +33,7 @@ from legged_gym.deploy.robot_loop import REALTIME_SWITCH_S, run
 from legged_gym.deploy.safety import SafetyCfg, SafetyLayer
 from legged_gym.deploy.unitree import Go2Link, import_sdk, release_sport_mode
 from legged_gym.utils.cli import parse_command
-from legged_gym.utils.config import ConfigError
+from legged_gym.utils.errors import ConfigError
 from legged_gym.utils.runs import pretrained_policy_dir
 
 
@@ -79,8 +79,10 @@ def main(argv=None) -> int:
             release_sport_mode(sdk)
         safety = SafetyLayer(SafetyCfg(stale_s=args.stale_ms / 1e3, joint_margin=args.joint_margin,
                                        max_tilt_deg=args.max_tilt_deg, damping=args.damping), controller.spec)
+        lo, hi = controller.trained_latency_ms
         print(f"{export_dir}: {controller.spec['task']} at {1 / controller.sim_dt:.0f} Hz on {args.net}, "
-              f"command {args.command}{', dry run' if args.dry_run else ''}", flush=True)
+              f"command {args.command}{', dry run' if args.dry_run else ''}; trained for {lo:g}-{hi:g} ms of "
+              "actuation latency", flush=True)
         result = run(controller, link, safety, args.command, args.seconds, stop, args.lockstep)
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)

@@ -32,7 +32,7 @@ from legged_gym.evaluation.policies import (EnvSettings, PolicySource, add_polic
                                           from_command_line, load_exported, load_runner)
 from legged_gym.utils import cli
 from legged_gym.utils.errors import ConfigError
-from legged_gym.utils.export import export_policy
+from legged_gym.deploy.export import export_policy
 from legged_gym.utils.runs import LOG_ROOT, fresh_dir, new_run_dir, resolve_device
 
 BATCH = 4096  # samples per regression step

@@ -23,7 +23,7 @@ from legged_gym.deploy.dds_sim import FAULTS, DDSStandIn
 from legged_gym.deploy.robot_loop import REALTIME_SWITCH_S
 from legged_gym.deploy.unitree import import_sdk
 from legged_gym.utils.cli import parse_command
-from legged_gym.utils.config import ConfigError
+from legged_gym.utils.errors import ConfigError
 from legged_gym.utils.runs import pretrained_policy_dir
 
 

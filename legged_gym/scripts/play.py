@@ -23,16 +23,16 @@ if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
 import numpy as np
 import torch
 
-from legged_gym.evaluation.falls import FallDetector
+from legged_gym.metrics.falls import FallDetector
 from legged_gym.evaluation.gait import coherent, foot_contacts, gait_figures, plot_timeline
 from legged_gym.evaluation.conditions import NOMINAL
 from legged_gym.evaluation.policies import add_policy_args, from_command_line, load
-from legged_gym.evaluation.summary import Summary
+from legged_gym.metrics.summary import Summary
 from legged_gym.utils import cli
 from legged_gym.utils.cli import parse_command
 from legged_gym.utils.errors import ConfigError
 from legged_gym.sim.batch_sim import build_spec
-from legged_gym.utils.export import export_policy
+from legged_gym.deploy.export import export_policy
 from legged_gym.utils.progress import progress
 from legged_gym.utils.runs import LOG_ROOT
 

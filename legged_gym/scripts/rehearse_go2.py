@@ -19,7 +19,7 @@ import sys
 from pathlib import Path
 
 from legged_gym.deploy.rehearsal import TABLE_HEADER, tracking_rows
-from legged_gym.utils.config import ConfigError
+from legged_gym.utils.errors import ConfigError
 from legged_gym.utils.runs import pretrained_policy_dir
 
 

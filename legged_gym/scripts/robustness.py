@@ -18,7 +18,7 @@ import time
 from pathlib import Path
 
 from legged_gym import LEGGED_GYM_ROOT_DIR
-from legged_gym.deploy.controller import load_spec
+from legged_gym.deploy.spec import load_spec
 from legged_gym.evaluation import figures
 from legged_gym.evaluation.policies import EnvSettings, PolicySource, add_policy_args, load
 from legged_gym.evaluation.report import write_report

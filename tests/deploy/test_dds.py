@@ -15,7 +15,7 @@ import pytest
 from legged_gym.deploy import sim2sim
 from legged_gym.deploy.rehearsal import SCRIPTS, Rehearsal, own_core, own_domain, rehearse, start_stand_in
 from legged_gym.deploy.unitree import import_sdk, lowcmd_crc, sdk_motor_index
-from legged_gym.utils.config import ConfigError
+from legged_gym.utils.errors import ConfigError
 from legged_gym.utils.runs import pretrained_policy_dir
 
 POLICY = pretrained_policy_dir("go2_sata")

@@ -6,10 +6,11 @@ import numpy as np
 import pytest
 import torch
 
-from legged_gym.deploy.observation import ActuatorState, ObservationBuilder, RobotState, check_format
+from legged_gym.deploy.observation import ActuatorState, ObservationBuilder, RobotState
+from legged_gym.deploy.spec import check_format
 from legged_gym.envs import task_registry
 from legged_gym.utils.errors import ConfigError
-from legged_gym.utils.export import write_deployment
+from legged_gym.deploy.export import write_deployment
 
 
 def recorded_state(env, i: int) -> tuple[RobotState, ActuatorState]:

@@ -11,7 +11,7 @@ from onnx.reference import ReferenceEvaluator
 
 from legged_gym.deploy import sim2sim
 from legged_gym.evaluation import policies
-from legged_gym.evaluation.summary import Summary
+from legged_gym.metrics.summary import Summary
 from legged_gym.scripts import deploy_mujoco, play
 
 

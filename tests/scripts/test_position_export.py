@@ -8,7 +8,7 @@ import torch
 
 from legged_gym.deploy import sim2sim
 from legged_gym.evaluation import policies
-from legged_gym.evaluation.summary import Summary
+from legged_gym.metrics.summary import Summary
 from legged_gym.scripts import play
 
 

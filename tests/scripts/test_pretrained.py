@@ -5,8 +5,8 @@ import pytest
 from legged_gym.deploy import sim2sim
 from legged_gym.evaluation import policies
 from legged_gym.evaluation.conditions import NOMINAL
-from legged_gym.evaluation.falls import STAND_HEIGHT
-from legged_gym.evaluation.summary import Summary
+from legged_gym.metrics.falls import STAND_HEIGHT
+from legged_gym.metrics.summary import Summary
 from legged_gym.scripts import deploy_mujoco, evaluate, play
 from legged_gym.utils import runs
 from legged_gym.utils.runs import PRETRAINED_ROOT

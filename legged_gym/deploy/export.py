@@ -24,8 +24,7 @@ import numpy as np
 import torch
 from torch import nn
 
-from legged_gym.deploy.controller import load_spec
-from legged_gym.deploy.observation import FORMAT_VERSION
+from legged_gym.deploy.spec import FORMAT_VERSION, latency_entry, load_spec
 from legged_gym.envs.go2.observations import HISTORY_FRAME
 from legged_gym.sim.batch_sim import build_spec, set_joint_ranges
 from legged_gym.sim.terrain import Terrain, TerrainCfg
@@ -108,13 +107,6 @@ def deploy_spec(env, start_qpos: list[float]) -> dict:
                   "keyframe": "start", "qpos": start_qpos},
         "scene": "scene.xml",
     }
-
-
-def latency_entry(substeps: tuple[int, int], sim_dt: float) -> dict:
-    return {"trained_substeps": list(substeps), "trained_ms": [round(d * sim_dt * 1e3, 3) for d in substeps],
-            "meaning": "the actuation latency (sensor reading to torque at the motors, or to the PD target at the "
-                       "motor driver) the policy was trained with, drawn per episode from this range; [0, 0]: "
-                       "applied in the substep that read the sensors"}
 
 
 def start_qpos(model: mujoco.MjModel, joint_names, q_default) -> list[float]:
