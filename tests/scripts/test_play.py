@@ -10,7 +10,7 @@ import torch
 from onnx.reference import ReferenceEvaluator
 
 from legged_gym.deploy import sim2sim
-from legged_gym.evaluation import policies
+from legged_gym.evaluation import playback, policies
 from legged_gym.metrics.summary import Summary
 from legged_gym.scripts import deploy_mujoco, play
 
@@ -62,7 +62,7 @@ def test_deploy_loop_agrees_with_play(log_root):
     export_dir = play.export_policy(policy, env, path.parent / "exported")
     summary = Summary(robots=1, seconds=3.0)
     args.seconds = 3.0
-    play.run(env, policy, args, summary, {})
+    playback.play(env, policy, args.seconds, args.command, summary, {})
     deployed = sim2sim.rollout(export_dir, [1.0, 0.0, 0.0], 3.0)
     # a two-iteration policy barely moves: loose agreement on velocity, torque and fatigue
     assert abs(summary.figures()["vel"][0] - deployed.figures()["vel"][0]) < 0.15
@@ -76,7 +76,7 @@ def test_playing_an_export_matches_playing_its_checkpoint(log_root):
                                          *args))
         env, policy = policies.load(*policies.from_command_line(args))[:2]
         summary = Summary(robots=1, seconds=1.0)
-        play.run(env, policy, args, summary, {})
+        playback.play(env, policy, args.seconds, args.command, summary, {})
         return summary.figures()
     args = play.parse_args(play_args(log_root))
     env, policy, path = policies.load(*policies.from_command_line(args))

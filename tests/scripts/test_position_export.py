@@ -7,7 +7,7 @@ import pytest
 import torch
 
 from legged_gym.deploy import sim2sim
-from legged_gym.evaluation import policies
+from legged_gym.evaluation import playback, policies
 from legged_gym.metrics.summary import Summary
 from legged_gym.scripts import play
 
@@ -40,7 +40,7 @@ def test_deploy_loop_agrees_with_play_on_a_standing_pd_robot(position_log_root):
     export_dir = play.export_policy(policy, env, path.parent / "exported")
     args.seconds = 3.0
     summary = Summary(robots=1, seconds=3.0)
-    play.run(env, policy, args, summary, {})
+    playback.play(env, policy, args.seconds, args.command, summary, {})
     deployed = sim2sim.rollout(export_dir, [0.5, 0.0, 0.0], 3.0)
     played, loop = summary.figures(), deployed.figures()
     assert loop["zeta"] == 0.0 and played["tau_mean"] > 1.0  # PD holds the standing robot up

@@ -3,7 +3,7 @@
 import pytest
 
 from legged_gym.deploy import sim2sim
-from legged_gym.evaluation import policies
+from legged_gym.evaluation import playback, policies
 from legged_gym.evaluation.conditions import NOMINAL
 from legged_gym.metrics.falls import STAND_HEIGHT
 from legged_gym.metrics.summary import Summary
@@ -39,7 +39,7 @@ def play_shipped(num_envs: int, overrides=(), task="go2_sata", command="1.0,0,0"
                             "--command", command, "--seconds", "4", "--set", "terrain.mesh_type=plane"])
     env, policy = policies.load_exported(*policies.from_command_line(args), overrides)
     summary = Summary(robots=env.num_envs, seconds=args.seconds)
-    play.run(env, policy, args, summary, {})
+    playback.play(env, policy, args.seconds, args.command, summary, {})
     return env, summary
 
 
