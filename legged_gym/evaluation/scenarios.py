@@ -332,3 +332,4 @@ def _yaw(env) -> np.ndarray:
 
 SCENARIOS = {s.name: s for s in (SingleLegFailure, SidePush, VerticalStomp, SoftTerrain, Tunnel, Slippery, LegSweep,
                                   Payload, OodSpeed, Latency)}
+PAPER_SCENARIOS = tuple(name for name in SCENARIOS if name != "latency")  # the paper's own experiments

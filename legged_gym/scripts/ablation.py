@@ -16,7 +16,6 @@ and the shipped go2_sata (2,100 iterations) for reference; runs default to their
 on a rerun on the same machine.
 """
 
-import platform
 import sys
 import time
 from pathlib import Path
@@ -25,9 +24,10 @@ from legged_gym import LEGGED_GYM_ROOT_DIR
 from legged_gym.evaluation import ablation, figures
 from legged_gym.evaluation.curves import has_events, plot, read_scalars
 from legged_gym.evaluation.policies import EnvSettings, PolicySource, load_exported
-from legged_gym.evaluation.protocol import COMMANDS, protocol_overrides, report, run_protocol
+from legged_gym.evaluation.protocol import COMMANDS, protocol_overrides, run_protocol
 from legged_gym.evaluation.robustness import run_scenario
-from legged_gym.evaluation.scenarios import SCENARIOS
+from legged_gym.evaluation.ablation_report import CURVE_PANELS, walk_tables, write_report
+from legged_gym.evaluation.scenarios import PAPER_SCENARIOS, SCENARIOS
 from legged_gym.utils import cli
 from legged_gym.utils.errors import ConfigError
 from legged_gym.utils.runs import PRETRAINED_ROOT
@@ -37,9 +37,7 @@ from legged_gym.utils.runs import PRETRAINED_ROOT
 DEFAULT_POLICIES = {"go2_sata_1000": "go2_sata_1000", "go2_sata_no_biomech": "go2_sata_no_biomech",
                     "go2_sata_no_growth": "go2_sata_no_growth", "go2_sata_2100": "go2_sata"}
 REPORT = Path(LEGGED_GYM_ROOT_DIR) / "docs" / "ablation" / "report.md"
-CURVE_PANELS = [("Train/mean_reward", "mean episode reward"), ("Growth/G", "growth G(t)"),
-                ("Metrics/standing_fraction", "fraction of robots standing (base > 0.2 m)"),
-                ("Episode/rew_tracking_x", "tracking-x reward per second of episode")]
+
 
 
 def parse_args(argv=None):
@@ -96,104 +94,11 @@ def measure(args, label: str, export: Path) -> dict:
             lambda terrain: make(args.protocol_robots * len(COMMANDS), protocol_overrides(terrain)),
             args.protocol_robots, 10.0)
     if args.trials > 0:
-        out["robustness"] = {name: run_scenario(SCENARIOS[name](), make, args.trials, args.seed) for name in SCENARIOS}
+        out["robustness"] = {name: run_scenario(SCENARIOS[name](), make, args.trials, args.seed)
+                             for name in PAPER_SCENARIOS}
     out["seconds"] = time.perf_counter() - start
     print(f"{label}: done in {out['seconds']:.0f} s", flush=True)
     return out
-
-
-STAND_HOLD = 20  # iterations a standing fraction must hold: a random policy at full torque throws bases up
-
-
-def curve_milestones(curves: dict) -> list[str]:
-    """When each run stood (standing fraction 0.25, 0.5 held for STAND_HOLD iterations) and its reward at a
-    few iterations."""
-    lines = ["| run | iterations | standing 0.25 from | standing 0.5 from | reward at 250 / 500 / 750 / 1000 "
-             "| last reward |", "|---|---|---|---|---|---|"]
-    for label, c in curves.items():
-        its, stand = c.get("Metrics/standing_fraction", ([], []))
-        r_its, reward = c.get("Train/mean_reward", ([], []))
-
-        def first(level):
-            held = (k for k in range(len(stand) - STAND_HOLD + 1) if min(stand[k:k + STAND_HOLD]) >= level)
-            return next((str(its[k]) for k in held), "never")
-
-        at = [f"{reward[r_its.index(i)]:.1f}" if i in r_its else "-" for i in (250, 500, 750, 1000)]
-        lines.append(f"| {label} | {r_its[-1] + 1 if r_its else 0} | {first(0.25)} | {first(0.5)} | {' / '.join(at)} | "
-                     f"{reward[-1] if reward else float('nan'):.1f} |")
-    return lines
-
-
-def walk_tables(results: dict) -> list[str]:
-    lines = ["| policy | speed [m/s] | reward over the walk (mean +- sd) | mean \\|vx - cmd\\| [m/s] "
-             "| mean vx [m/s] | fell |", "|---|---|---|---|---|---|"]
-    for label, r in results.items():
-        for row in (w for w in r["walk"] if w["speed"] in ablation.SPEED_TEST):
-            lines.append(f"| {label} | {row['speed']:g} | {row['reward']:.1f} +- {row['reward_std']:.1f} | "
-                         f"{row['vx_err']:.3f} | {row['vx']:.3f} | {row['fall']:.2f} |")
-    lines += ["", *term_table(results)]
-    lines += ["", "| policy | speed [m/s] | duty FL / FR / RL / RR | diagonal sync FL+RR / FR+RL | alternation | "
-              "duty spread | 3-leg support | steps/s | coherent | fell |", "|---|---|---|---|---|---|---|---|---|---|"]
-    for label, r in results.items():
-        for row in (w for w in r["walk"] if w["speed"] in ablation.GAIT_SPEEDS):
-            g = row["gait"]
-            cells = "- | - | - | - | - | -" if g is None else (
-                f"{' / '.join(f'{d:.2f}' for d in g['duty'])} | "
-                f"{' / '.join(f'{s:.2f}' for s in g['diagonal_sync'])} | "
-                f"{g['alternation']:.2f} | {g['duty_spread']:.2f} | {g['three_leg']:.2f} | {g['steps_per_s']:.1f}")
-            lines.append(f"| {label} | {row['speed']:g} | {cells} | {row['coherent']:.2f} | {row['fall']:.2f} |")
-    return lines
-
-
-def term_table(results: dict) -> list[str]:
-    """The speed test's reward split by term (weighted, summed over the walk): what makes one total higher."""
-    names = list(dict.fromkeys(n for r in results.values() for w in r["walk"] for n in w["terms"]))
-    lines = ["| policy | speed [m/s] | " + " | ".join(names) + " |", "|---|---" + "|---" * len(names) + "|"]
-    for label, r in results.items():
-        for row in (w for w in r["walk"] if w["speed"] in ablation.SPEED_TEST):
-            cells = [f"{row['terms'][n]:.1f}" if n in row["terms"] else "-" for n in names]
-            lines.append(f"| {label} | {row['speed']:g} | " + " | ".join(cells) + " |")
-    return lines
-
-
-def robustness_table(results: dict) -> list[str]:
-    names = list(SCENARIOS)
-    lines = ["| policy | " + " | ".join(names) + " |", "|---" * (len(names) + 1) + "|"]
-    for label, r in results.items():
-        cells = [f"{sum(c.success for c in r['robustness'][n]) / len(r['robustness'][n]):.2f}" for n in names]
-        lines.append(f"| {label} | " + " | ".join(cells) + " |")
-    return lines
-
-
-def write_report(path: Path, results: dict, curves: dict, command: str, seconds: float, walk_s: float) -> None:
-    lines = ["# Ablation study (generated by `ablation.py`)", "",
-             f"Command: `{command}`; run time {seconds / 60:.1f} min on a {platform.machine()} CPU machine "
-             f"({cpu_model()}). Speed test and gait: robots start standing on flat ground at full capacity "
-             f"(G = 1), settle 2 s, then walk straight at the speed for {walk_s:g} s; rewards are each task's own "
-             "reward summed over the walk. Gait figures after the first second of walking, over robots that "
-             "did not fall.", ""]
-    if curves:
-        lines += ["## Training curves (the paper's Fig. 5a)", "", "![training curves](ablation_curves.png)", "",
-                  *curve_milestones(curves), "", f"A standing fraction counts from the first iteration it holds "
-                  f"for {STAND_HOLD} iterations.", ""]
-    lines += ["## Speed test (Fig. 5b) and gait (Fig. 4)", "", "![speed test](ablation_speed_test.png)", "",
-              *walk_tables(results), "", "![foot contacts](ablation_gait.png)", ""]
-    if all("robustness" in r for r in results.values()):
-        lines += ["## Robustness suite (success rates; `robustness.py`)", "", *robustness_table(results), ""]
-    for label, r in results.items():
-        if "protocol" in r:
-            lines += [f"## Evaluation protocol: {label}", "", "```", report(r["protocol"]), "```", ""]
-    path.write_text("\n".join(lines))
-
-
-def cpu_model() -> str:
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown CPU"
 
 
 def main(argv=None) -> int:

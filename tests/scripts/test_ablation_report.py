@@ -1,5 +1,6 @@
 """ablation.py writes its report and figures for any exports and runs, and names the fix when one is missing."""
 
+from legged_gym.evaluation import ablation_report
 from legged_gym.scripts import ablation
 from legged_gym.utils.runs import PRETRAINED_ROOT
 
@@ -31,6 +32,6 @@ def test_a_policy_not_yet_exported_is_a_clear_error(tmp_path, capsys):
 def test_a_run_stands_from_where_its_standing_fraction_holds_not_from_a_spike():
     its = list(range(100))
     stand = [0.4] + [0.0] * 49 + [0.3] * 10 + [0.6] * 40  # iteration 0: bases thrown up by a random policy
-    (_, _, row) = ablation.curve_milestones({"r": {"Metrics/standing_fraction": (its, stand),
+    (_, _, row) = ablation_report.curve_milestones({"r": {"Metrics/standing_fraction": (its, stand),
                                                    "Train/mean_reward": (its, [1.0] * 100)}})
     assert row.startswith("| r | 100 | 50 | 60 |")
