@@ -4,7 +4,7 @@ import shutil
 
 import torch
 
-from legged_gym.evaluation import policies
+from legged_gym.evaluation import estimator_fit, policies
 from legged_gym.scripts import fit_estimator, play
 from legged_gym.utils.runs import checkpoints
 
@@ -18,9 +18,9 @@ def test_fitting_lowers_the_estimate_error_on_the_collected_rollouts(log_root):
     args = fit_estimator.parse_args(fit_args(log_root))
     env, runner, _ = policies.load_runner(*policies.from_command_line(args))
     actor = runner.alg._raw_actor
-    history, target = fit_estimator.collect(env, runner.get_inference_policy("cpu"), 0.5)
+    history, target = estimator_fit.collect(env, runner.get_inference_policy("cpu"), 0.5)
     before = (actor.estimate_velocity(history) - target).square().mean().item()
-    fit_estimator.fit(actor, history, target, epochs=30, lr=1e-3, mixed_precision=False)
+    estimator_fit.fit(actor, history, target, epochs=30, lr=1e-3, mixed_precision=False)
     after = (actor.estimate_velocity(history) - target).square().mean().item()
     assert after < 0.5 * before
 
