@@ -41,9 +41,9 @@ from legged_gym.deploy.unitree import lowcmd_crc, sdk_motor_index
 from legged_gym.deploy.export import start_qpos
 from legged_gym.metrics.falls import FallDetector
 from legged_gym.metrics.summary import Summary
+from legged_gym.robots import go2
 
 LOWSTATE_HZ = 500.0
-LYING = {"hip": 0.1, "thigh": 1.45, "calf": -2.5}  # [rad], left hips; right hips mirrored
 FAULTS = ("stale", "tilt", "joint")
 COMMANDED_S = 0.02
 # lockstep: a state whose lowcmd has not come is published again this often (deploy_go2 may not have subscribed yet,
@@ -54,11 +54,6 @@ REPUBLISH_S = 0.05
 def is_damping(cmd) -> bool:
     """Damping mode on every motor: kd > 0, tau = 0."""
     return all(m.kd > 0 and m.tau == 0 for m in cmd.motor_cmd[:12])
-
-
-def lying_pose(joint_names) -> np.ndarray:
-    return np.array([LYING[n.split("_")[1]] * (-1 if n.split("_")[1] == "hip" and n[1] == "R" else 1)
-                     for n in joint_names])
 
 
 class DDSStandIn:
@@ -92,7 +87,7 @@ class DDSStandIn:
     def _place_robot(self, spec: dict, lying: bool, settle_s: float) -> None:
         names = spec["joint_names"]
         if lying:
-            self.data.qpos[:] = start_qpos(self.model, names, lying_pose(names))
+            self.data.qpos[:] = start_qpos(self.model, names, np.array(go2.pose(names, go2.LYING)))
         else:
             mujoco.mj_resetDataKeyframe(self.model, self.data, self.model.key(spec["start"]["keyframe"]).id)
         for _ in range(int(round(settle_s / self.model.opt.timestep))):
