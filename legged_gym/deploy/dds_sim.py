@@ -178,7 +178,7 @@ class DDSStandIn:
         """Physics once the first lowcmd has come, until `seconds` after the start (simulated seconds in lockstep)
         or `stop`; the summary of what the robot did in torque mode (not damping; in real time, its newest lowcmd
         younger than COMMANDED_S)."""
-        summary, falls = Summary(robots=1), FallDetector(1, self.dt)
+        summary, falls = Summary(robots=1), FallDetector(1)
         (self._run_lockstep if self.lockstep else self._run_real_time)(seconds, summary, falls)
         summary.falls, summary.seconds = falls.count, len(summary.cmd) * self.dt
         return summary
@@ -230,6 +230,6 @@ class DDSStandIn:
     def _record(self, summary: Summary, falls: FallDetector, tau: np.ndarray) -> None:
         d = self.data
         v = body_frame(d.qpos[3:7], d.qvel[0:3])
-        falls.update(np.array([d.qpos[2]]), np.array([projected_gravity(d.qpos[3:7])[2] > 0]))
+        falls.update(np.array([d.qpos[2]]), np.array([projected_gravity(d.qpos[3:7])[2] > 0]), self.dt)
         summary.add(self.command[None], np.array([[v[0], v[1], d.qvel[5]]]), tau[None], np.zeros((1, 12)), [0.0])
 

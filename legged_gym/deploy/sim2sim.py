@@ -38,7 +38,7 @@ def rollout(export_dir: Path, command, seconds: float, latency_substeps: int = 0
     cmd = np.asarray(command, dtype=np.float64)
     f = spec["control"]["policy_frequency"]
     summary = Summary(robots=1, seconds=seconds)
-    falls = FallDetector(1, controller.sim_dt * controller.substeps)
+    falls, policy_dt = FallDetector(1), controller.sim_dt * controller.substeps
     in_flight = deque([np.zeros(len(qadr))] * latency_substeps)
     for _ in range(int(round(seconds * f))):
         v = body_frame(data.qpos[3:7], data.qvel[0:3])
@@ -47,7 +47,7 @@ def rollout(export_dir: Path, command, seconds: float, latency_substeps: int = 0
             in_flight.append(controller.torques(data.qpos[qadr], data.qvel[dadr]).copy())
             data.ctrl[:] = in_flight.popleft()
             mujoco.mj_step(model, data)
-        falls.update(np.array([data.qpos[2]]), np.array([projected_gravity(data.qpos[3:7])[2] > 0]))
+        falls.update(np.array([data.qpos[2]]), np.array([projected_gravity(data.qpos[3:7])[2] > 0]), policy_dt)
         summary.falls = falls.count
         vel = np.array([v[0], v[1], data.qvel[5]])
         tau, zeta = controller.actuator.tau, controller.actuator.zeta

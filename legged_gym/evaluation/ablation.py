@@ -35,7 +35,7 @@ def walk(env, policy, speed_list: list[float], robots: int, seconds: float) -> d
     n = env.num_envs
     command = torch.zeros(n, 3)
     obs = env.get_observations()
-    falls = FallDetector(n, env.step_dt)
+    falls = FallDetector(n)
     reward, vx, contacts, terms = np.zeros(n), [], [], {}
     env.set_fixed_commands(command, observe=False)
     settle_steps, walk_steps = round(SETTLE_S / env.step_dt), round(seconds / env.step_dt)  # G = 1: fixed steps
@@ -45,7 +45,7 @@ def walk(env, policy, speed_list: list[float], robots: int, seconds: float) -> d
             env.set_fixed_commands(command, observe=False)  # seen from the next step, as on a robot
         with torch.no_grad():
             obs, rewards, _, _ = env.step(policy(obs))
-        falls.update(env.base_height.numpy(), env.termination_flags["flipped"].numpy())
+        falls.update(env.base_height.numpy(), env.termination_flags["flipped"].numpy(), env.step_dt)
         if i >= settle_steps:
             reward += rewards.numpy()
             for name, term in env.reward_terms.items():

@@ -4,9 +4,42 @@ import numpy as np
 import torch
 
 from legged_gym.evaluation.gait import coherent, foot_contacts, gait_figures, plot_timeline
-from legged_gym.metrics.falls import FallDetector
+from legged_gym.evaluation.rollout import Falls, Observer, run_policy
 from legged_gym.metrics.summary import Summary
-from legged_gym.utils.progress import progress
+
+
+class Recorder(Observer):
+    """Every robot's summary (commanded vs achieved velocity, torque, fatigue, estimator error) and robot 0's
+    traces; a viewer's keys set the command, a video or viewer follows robot 0."""
+
+    def __init__(self, policy, summary: Summary, trace: dict, falls: Falls, video=None, viewer=None):
+        self.policy, self.summary, self.trace, self.falls = policy, summary, trace, falls
+        self.video, self.viewer = video, viewer
+
+    def before(self, env, t, obs):
+        if self.viewer is not None:  # keyboard commands take effect from the next observation
+            env.set_fixed_commands(torch.tensor(self.viewer.command))
+        with torch.no_grad():
+            self.v_est = self.policy.estimate_velocity(obs["estimator_history"])
+        self.true_v = env.base_lin_vel.clone()
+
+    def after(self, env, t, actions, rewards, dones):
+        self.summary.falls = self.falls.detector.count
+        vel = torch.stack([env.base_lin_vel[:, 0], env.base_lin_vel[:, 1], env.base_ang_vel[:, 2]], 1)
+        self.summary.add(env.commands.numpy(), vel.numpy(), env.actuator.tau.numpy(), env.actuator.zeta.numpy(),
+                         (self.v_est.cpu() - self.true_v).norm(dim=1).numpy())
+        for key, value in (("t", t), ("action", env.actuator.torque_request(actions[0, :3].cpu())),
+                           ("tau", env.actuator.tau[0, :3]), ("qdot", env.dof_vel[0, :3]),
+                           ("zeta", env.actuator.zeta[0, :3]), ("contacts", foot_contacts(env)[0]),
+                           ("dt", env.step_dt)):
+            self.trace.setdefault(key, []).append(np.asarray(value))
+        if self.video is not None:
+            self.video.maybe_capture(t)
+        if self.viewer is not None:
+            if not self.viewer.is_running():
+                return True
+            self.viewer.sync_from(env)
+        return False
 
 
 def play(env, policy, seconds: float, command, summary: Summary, trace: dict, video=None, viewer=None) -> None:
@@ -15,38 +48,9 @@ def play(env, policy, seconds: float, command, summary: Summary, trace: dict, vi
     command = viewer.command if viewer is not None else command
     if command is not None:
         env.set_fixed_commands(torch.tensor(command))
-    obs = env.get_observations()
-    falls = FallDetector(env.num_envs, 0.0)
-    t = 0.0
-    bar = progress(seconds, "play")
-    while t < seconds:
-        if viewer is not None:  # keyboard commands take effect from the next observation
-            env.set_fixed_commands(torch.tensor(viewer.command))
-        with torch.no_grad():
-            actions = policy(obs)
-            v_est = policy.estimate_velocity(obs["estimator_history"])
-        true_v = env.base_lin_vel.clone()
-        obs, _, _, _ = env.step(actions)
-        t += env.step_dt
-        bar.update(env.step_dt)
-        falls.dt = env.step_dt
-        falls.update(env.base_height.numpy(), env.termination_flags["flipped"].numpy())
-        summary.falls = falls.count
-        vel = torch.stack([env.base_lin_vel[:, 0], env.base_lin_vel[:, 1], env.base_ang_vel[:, 2]], 1)
-        summary.add(env.commands.numpy(), vel.numpy(), env.actuator.tau.numpy(), env.actuator.zeta.numpy(),
-                    (v_est.cpu() - true_v).norm(dim=1).numpy())
-        for key, value in (("t", t), ("action", env.actuator.torque_request(actions[0, :3].cpu())),
-                           ("tau", env.actuator.tau[0, :3]), ("qdot", env.dof_vel[0, :3]),
-                           ("zeta", env.actuator.zeta[0, :3]), ("contacts", foot_contacts(env)[0]),
-                           ("dt", env.step_dt)):
-            trace.setdefault(key, []).append(np.asarray(value))
-        if video is not None:
-            video.maybe_capture(t)
-        if viewer is not None:
-            if not viewer.is_running():
-                break
-            viewer.sync_from(env)
-    bar.close()
+    falls = Falls(env)
+    run_policy(env, policy, seconds, [falls, Recorder(policy, summary, trace, falls, video, viewer)], desc="play",
+               tolerance=0.0)
 
 
 def report_gait(trace: dict, path: str, command) -> str:

@@ -12,44 +12,49 @@ import time
 import numpy as np
 import torch
 
-from legged_gym.metrics.falls import STAND_HEIGHT, FallDetector
-from legged_gym.utils.progress import progress
+from legged_gym.evaluation.rollout import Falls, Observer, run_policy
+from legged_gym.metrics.falls import STAND_HEIGHT
 
 COMMANDS = [(0.0, 0, 0), (0.5, 0, 0), (1.0, 0, 0), (1.5, 0, 0), (0, -0.3, 0), (0, 0.3, 0), (0, 0, -1.0), (0, 0, 1.0)]
 SCORED_FRACTION = 0.8  # tracking is scored over the last 8 s of 10
+
+
+class Tracking(Observer):
+    """Per robot: when it stood up, the tracking error of its commanded component over the scored part, and its
+    mean |torque|."""
+
+    def __init__(self, commands: torch.Tensor, axis: np.ndarray, seconds: float):
+        n = len(commands)
+        self.commands, self.axis, self.seconds = commands.numpy(), axis, seconds
+        self.stand_time = np.full(n, seconds)
+        self.err_sum, self.err_n, self.torque_sum, self.steps = np.zeros(n), 0, np.zeros(n), 0
+
+    def after(self, env, t, actions, rewards, dones):
+        height = env.base_height.numpy()
+        self.stand_time = np.where((height > STAND_HEIGHT) & (self.stand_time == self.seconds) & (t > 0.5), t,
+                                   self.stand_time)
+        achieved = torch.stack([env.base_lin_vel[:, 0], env.base_lin_vel[:, 1], env.base_ang_vel[:, 2]], 1).numpy()
+        if t >= self.seconds * (1 - SCORED_FRACTION):
+            self.err_sum += np.abs(achieved - self.commands)[np.arange(len(height)), self.axis]
+            self.err_n += 1
+        self.torque_sum += env.actuator.tau.abs().mean(1).numpy()
+        self.steps += 1
+        return False
 
 
 def rollout(env, policy, robots: int, seconds: float) -> dict:
     """Per-command figures for one terrain; all commands in one batch."""
     commands = torch.tensor(COMMANDS, dtype=torch.float32).repeat_interleave(robots, 0)
     env.set_fixed_commands(commands)
-    obs = env.get_observations()
-    falls, t = FallDetector(env.num_envs, 0.0), 0.0
-    stand_time = np.full(env.num_envs, seconds)
-    err_sum, err_n, torque_sum, steps = np.zeros(env.num_envs), 0, np.zeros(env.num_envs), 0
     axis = np.argmax(np.abs(np.array(COMMANDS)), 1).repeat(robots)  # the zero command scores vx
-    bar = progress(seconds, f"{env.cfg.terrain.mesh_type}, {env.num_envs} robots")
-    while t < seconds - 1e-9:
-        with torch.no_grad():
-            obs, _, _, _ = env.step(policy(obs))
-        t += env.step_dt
-        falls.dt = env.step_dt
-        height = env.base_height.numpy()
-        falls.update(height, env.termination_flags["flipped"].numpy())
-        stand_time = np.where((height > STAND_HEIGHT) & (stand_time == seconds) & (t > 0.5), t, stand_time)
-        achieved = torch.stack([env.base_lin_vel[:, 0], env.base_lin_vel[:, 1], env.base_ang_vel[:, 2]], 1).numpy()
-        if t >= seconds * (1 - SCORED_FRACTION):
-            err_sum += np.abs(achieved - commands.numpy())[np.arange(env.num_envs), axis]
-            err_n += 1
-        torque_sum += env.actuator.tau.abs().mean(1).numpy()
-        steps += 1
-        bar.update(env.step_dt)
-    bar.close()
+    falls, track = Falls(env), Tracking(commands, axis, seconds)
+    run_policy(env, policy, seconds, [falls, track], desc=f"{env.cfg.terrain.mesh_type}, {env.num_envs} robots")
+
     def per(x):
         return x.reshape(len(COMMANDS), robots).mean(1)
 
-    return {"err": per(err_sum / max(err_n, 1)), "fall": per(falls.fallen.astype(float)),
-            "stand": per(stand_time), "torque": per(torque_sum / steps)}
+    return {"err": per(track.err_sum / max(track.err_n, 1)), "fall": per(falls.detector.fallen.astype(float)),
+            "stand": per(track.stand_time), "torque": per(track.torque_sum / track.steps)}
 
 
 TERRAINS = (("flat", "plane"), ("rough", "heightfield"))

@@ -19,9 +19,8 @@ import mujoco
 import numpy as np
 import torch
 
-from legged_gym.metrics.falls import FallDetector
+from legged_gym.evaluation.rollout import Falls, Observer, run_policy
 from legged_gym.robots.go2 import QDOT_LIMIT
-from legged_gym.utils.progress import progress
 
 STANDING = ["terrain.mesh_type=plane", "init_state.standing_fraction=1.0", "init_state.joint_scale_range=[1,1]",
             "env.episode_length_s=1000"]
@@ -82,42 +81,47 @@ def blown_up(env) -> np.ndarray:
     return (env.base_height.numpy() < 0.0) | ~(speed < BLOWN_UP_MPS)
 
 
+class Phase(Observer):
+    """The scenario's command and disturbance before each step; after each step of its phase (t > 0), what it
+    scores: ended episodes, the safety peaks, heights, positions, per-leg |tau|, vx error and reward."""
+
+    def __init__(self, scenario, env):
+        self.scenario, self.meter, n = scenario, SafetyMeter(env), env.num_envs
+        self.ended, self.reward, self.commands = np.zeros(n, dtype=bool), np.zeros(n), None
+        self.heights, self.xs, self.legs, self.times, self.vx_err = [], [], [], [], []
+
+    def before(self, env, t, obs):
+        n = env.num_envs
+        self.commands = np.zeros((n, 3)) if t < 0 else self.scenario.commands(t, n)
+        env.set_fixed_commands(torch.from_numpy(self.commands).float(), observe=False)  # seen from the next step
+        if t >= 0:
+            self.scenario.disturb(env, t)
+
+    def after(self, env, t, actions, rewards, dones):
+        if t > 0:
+            self.ended |= dones.numpy() & ~env.time_out_buf.numpy() | env.diverged.numpy() | blown_up(env)
+            self.meter.update(env, torch.from_numpy(~self.ended))
+            self.scenario.measure(env, t)
+            self.heights.append(env.base_height.numpy().copy())
+            self.xs.append(env.base_pos[:, 0].numpy().copy())
+            self.legs.append(env.actuator.tau.abs().reshape(env.num_envs, -1, 3).mean(2).numpy())
+            self.times.append(t)
+            self.vx_err.append(np.abs(env.base_lin_vel[:, 0].numpy() - self.commands[:, 0]))
+            self.reward += rewards.numpy()
+        return False
+
+
 def run_batch(scenario, env, policy, conditions: list[dict], trials: int, seed: int) -> list[ConditionResult]:
     """One batch of robots (`trials` per condition) through settle and phase."""
     n = env.num_envs
     merged = {f"{key}_per_robot": np.repeat([c[key] for c in conditions], trials)
               for key in conditions[0] if key not in ("label", "overrides")}
     scenario.setup(env, merged, np.random.default_rng(seed))
-    obs = env.get_observations()
-    t = -scenario.settle_s
-    falls, meter = FallDetector(n, 0.0), SafetyMeter(env)
-    ended = np.zeros(n, dtype=bool)
-    heights, vx_err, xs, legs, times, reward = [], [], [], [], [], np.zeros(n)
-    bar = progress(scenario.duration_s + scenario.settle_s, f"{scenario.name}, {n} robots")
-    while t < scenario.duration_s - 1e-9:
-        commands = np.zeros((n, 3)) if t < 0 else scenario.commands(t, n)
-        env.set_fixed_commands(torch.from_numpy(commands).float(), observe=False)  # seen from the next step
-        if t >= 0:
-            scenario.disturb(env, t)
-        with torch.no_grad():
-            obs, rewards, dones, _ = env.step(policy(obs))
-        t += env.step_dt
-        bar.update(env.step_dt)
-        falls.dt = env.step_dt
-        falls.update(env.base_height.numpy(), env.termination_flags["flipped"].numpy())
-        if t > 0:
-            ended |= dones.numpy() & ~env.time_out_buf.numpy() | env.diverged.numpy() | blown_up(env)
-            meter.update(env, torch.from_numpy(~ended))
-            scenario.measure(env, t)
-            heights.append(env.base_height.numpy().copy())
-            xs.append(env.base_pos[:, 0].numpy().copy())
-            legs.append(env.actuator.tau.abs().reshape(n, -1, 3).mean(2).numpy())
-            times.append(t)
-            vx_err.append(np.abs(env.base_lin_vel[:, 0].numpy() - commands[:, 0]))
-            reward += rewards.numpy()
-    bar.close()
-    record = {"height": np.stack(heights), "x": np.stack(xs), "vx_err": np.stack(vx_err), "reward": reward,
-              "fallen": falls.fallen, "ended": ended}
+    falls, phase = Falls(env), Phase(scenario, env)
+    run_policy(env, policy, scenario.duration_s, [falls, phase], start=-scenario.settle_s,
+               desc=f"{scenario.name}, {n} robots")
+    record = {"height": np.stack(phase.heights), "x": np.stack(phase.xs), "vx_err": np.stack(phase.vx_err),
+              "reward": phase.reward, "fallen": falls.detector.fallen, "ended": phase.ended}
     succeeded = scenario.success(record)
     results = []
     for i, condition in enumerate(conditions):
@@ -125,10 +129,11 @@ def run_batch(scenario, env, policy, conditions: list[dict], trials: int, seed: 
         sub = {k: (v[:, robots] if v.ndim == 2 else v[robots]) for k, v in record.items()}
         key, value = scenario.key_figure(sub)
         first = robots[0]
-        trace = {"t": np.array(times), "height": record["height"][:, first], "tau_leg": np.stack(legs)[:, first],
+        trace = {"t": np.array(phase.times), "height": record["height"][:, first],
+                 "tau_leg": np.stack(phase.legs)[:, first],
                  "onset": float(getattr(scenario, "onset", np.zeros(n))[first])}
         results.append(ConditionResult(condition["label"], float(succeeded[robots].mean()), key, value,
-                                       meter.figures(robots), trace))
+                                       phase.meter.figures(robots), trace))
     return results
 
 

@@ -9,17 +9,17 @@ SETTLE_SECONDS = 0.5  # the spawn drop: heights before this do not count as stan
 class FallDetector:
     """Counts robots that fell: flipped, or down (base below 0.12 m for 1 s) after having stood up (0.2 m)."""
 
-    def __init__(self, n: int, dt: float):
-        self.dt = dt
+    def __init__(self, n: int):
         self.t = 0.0
         self.stood = np.zeros(n, dtype=bool)
         self.low_time = np.zeros(n)
         self.fallen = np.zeros(n, dtype=bool)
 
-    def update(self, base_height: np.ndarray, flipped: np.ndarray) -> None:
-        self.t += self.dt
+    def update(self, base_height: np.ndarray, flipped: np.ndarray, dt: float) -> None:
+        """After a control step of `dt` seconds (the rate may change between steps)."""
+        self.t += dt
         self.stood |= (base_height > STAND_HEIGHT) & (self.t > SETTLE_SECONDS)
-        self.low_time = np.where(base_height < FALL_HEIGHT, self.low_time + self.dt, 0.0)
+        self.low_time = np.where(base_height < FALL_HEIGHT, self.low_time + dt, 0.0)
         self.fallen |= flipped | (self.stood & (self.low_time >= FALL_SECONDS))
 
     @property
