@@ -9,6 +9,7 @@ has pushed, it gets the fill (zeros: no torque, or the PD law's default pose).
 """
 
 from dataclasses import dataclass
+from typing import Optional
 
 import torch
 
@@ -18,6 +19,8 @@ class LatencyCfg:
     # actuation latency d ~ U{lo..hi} physics substeps (5 ms each), per robot, drawn at every reset;
     # (0, 0): the command reaches the motors in the substep that read the state (the paper's training)
     substeps: tuple[int, int] = (0, 0)
+    # the range the policy was trained with, when it is evaluated at another (deploy.json records it); None: substeps
+    trained: Optional[tuple[int, int]] = None
 
 
 class Delay:

@@ -101,7 +101,7 @@ def deploy_spec(env, start_qpos: list[float]) -> dict:
             "action_clip": cfg.env.clip_actions,
             "timing": "each policy step: read the sensors, build observation and history, call the policy; then "
                       "every sim_dt, run the actuator on that instant's joint state with the action held",
-            "latency": latency_entry(env.latency_range, cfg.sim.dt),
+            "latency": latency_entry(cfg.latency.trained or env.latency_range, cfg.sim.dt),
         },
         "start": {"pose": "standing" if cfg.init_state.standing_fraction >= 1.0 else "lying",
                   "keyframe": "start", "qpos": start_qpos},

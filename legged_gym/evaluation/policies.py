@@ -93,12 +93,15 @@ def load_exported(source: PolicySource, settings: EnvSettings = EnvSettings(), e
     policy = ExportedPolicy(source.export)
     task = policy.spec["task"] or source.task
     env_cfg, train_cfg = task_registry.get_env_cfg(task), task_registry.get_train_cfg(task)
+    env_cfg.latency.trained = tuple(policy.spec["control"]["latency"]["trained_substeps"])
     deployment_overrides(settings, env_cfg, train_cfg, extra_overrides)
     return task_registry.make_env(task, env_cfg), policy
 
 
 def deployment_overrides(settings: EnvSettings, env_cfg, train_cfg, extra_overrides) -> None:
-    """Deployment conditions, then the caller's settings, then its overrides: the later wins."""
+    """Deployment conditions, then the caller's settings, then its overrides: the later wins. The latency range
+    the config was trained with is kept for the export before deployment's own applies."""
+    env_cfg.latency.trained = env_cfg.latency.trained or tuple(env_cfg.latency.substeps)
     apply_overrides(env_cfg, DEPLOYMENT)
     settings.apply(env_cfg, train_cfg)
     apply_overrides(env_cfg, list(extra_overrides))

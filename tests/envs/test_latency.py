@@ -71,3 +71,15 @@ def test_the_pd_target_crosses_the_wire_late_and_the_law_uses_the_current_joint_
 def test_a_bad_latency_range_is_a_clear_error(make_env):
     with pytest.raises(ConfigError, match="latency.substeps"):
         make_env("latency.substeps=[3,1]")
+
+
+def test_an_export_records_the_range_trained_with_not_the_one_it_is_evaluated_at(tmp_path):
+    from legged_gym.deploy.export import write_deployment
+    from legged_gym.deploy.spec import load_spec, trained_latency_ms
+    from legged_gym.evaluation.policies import EnvSettings, deployment_overrides
+    env_cfg, train_cfg = task_registry.get_env_cfg("go2_sata_robot"), task_registry.get_train_cfg("go2_sata_robot")
+    deployment_overrides(EnvSettings(num_envs=1, sim_threads=1), env_cfg, train_cfg, ["terrain.mesh_type=plane"])
+    env = task_registry.make_env("go2_sata_robot", env_cfg)
+    write_deployment(env, tmp_path)
+    assert env.latency_range == (0, 0)  # evaluated with the command applied at once...
+    assert trained_latency_ms(load_spec(tmp_path)) == (0.0, 25.0)  # ...trained for 0-25 ms
