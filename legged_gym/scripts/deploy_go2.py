@@ -1,7 +1,7 @@
 """Run an exported policy on a Unitree Go2 over unitree_sdk2 (low-level torque mode), behind a safety layer.
 
     python legged_gym/scripts/deploy_go2.py --policy resources/policies/go2_sata --net eth0 --release_sport_mode
-    python legged_gym/scripts/deploy_go2.py --pretrained go2_sata --net lo       # against go2_dds_sim.py
+    python legged_gym/scripts/deploy_go2.py --pretrained --net lo                # against go2_dds_sim.py
     python legged_gym/scripts/deploy_go2.py --pretrained go2_sata --net eth0 --dry_run
 
 Reads `rt/lowstate`, builds the observation deploy.json describes, runs the
@@ -36,12 +36,16 @@ from legged_gym.utils.cli import parse_command
 from legged_gym.utils.errors import ConfigError
 from legged_gym.utils.runs import pretrained_policy_dir
 
+ROBOT_READY = "go2_sata_robot"
+
 
 def parse_args(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     source = p.add_mutually_exclusive_group(required=True)
     source.add_argument("--policy", help="an exported policy folder (with deploy.json)")
-    source.add_argument("--pretrained", metavar="TASK", help="the policy shipped for TASK in resources/policies/")
+    source.add_argument("--pretrained", metavar="TASK", nargs="?", const=ROBOT_READY,
+                        help=f"the policy shipped for TASK in resources/policies/ (default {ROBOT_READY}, trained "
+                             "for a real Go2's actuation latency)")
     p.add_argument("--net", required=True, help="network interface to the robot (lo: go2_dds_sim.py)")
     p.add_argument("--domain", type=int, default=0, help="DDS domain id (default 0, the robot's)")
     p.add_argument("--command", type=parse_command, default=[0.0, 0.0, 0.0], help="vx,vy,yaw (default 0,0,0)")

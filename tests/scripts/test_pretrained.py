@@ -100,3 +100,13 @@ def test_evaluate_under_latency_and_on_the_nominal_robot_keeps_its_last_line(cap
     assert (env.friction == 1).all() and not env.cfg.domain_rand.push_robots
     assert evaluate.main([*argv, "--latency_ms", "7"]) == 2
     assert "not a whole number of 5 ms physics substeps" in capsys.readouterr().err
+
+
+def test_deploy_go2_pretrained_defaults_to_the_policy_trained_for_latency():
+    from legged_gym.deploy.controller import Controller
+    from legged_gym.scripts import deploy_go2
+    args = deploy_go2.parse_args(["--pretrained", "--net", "lo"])
+    assert args.pretrained == "go2_sata_robot"
+    lo, hi = Controller(runs.pretrained_policy_dir(args.pretrained)).trained_latency_ms
+    assert lo == 0 and hi >= 20
+    assert deploy_go2.parse_args(["--pretrained", "go2_sata", "--net", "lo"]).pretrained == "go2_sata"
