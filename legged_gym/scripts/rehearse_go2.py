@@ -1,6 +1,6 @@
 """The loopback rehearsal of a real-robot deployment, as a tracking table for the README.
 
-    python legged_gym/scripts/rehearse_go2.py --pretrained go2_sata go2_sata_fast [--seconds 10]
+    python legged_gym/scripts/rehearse_go2.py --pretrained go2_sata_robot go2_sata [--seconds 10]
 
 For each policy and each command (vx 0.5, vx 1.0, yaw 1.0) it starts
 go2_dds_sim.py (the nominal robot: Unitree's masses, no randomization) and

@@ -18,7 +18,8 @@ from legged_gym.deploy.unitree import import_sdk, lowcmd_crc, sdk_motor_index
 from legged_gym.utils.errors import ConfigError
 from legged_gym.utils.runs import pretrained_policy_dir
 
-POLICY = pretrained_policy_dir("go2_sata")
+POLICY = pretrained_policy_dir("go2_sata_robot")  # the policy for a real Go2
+LATENCY_SENSITIVE = pretrained_policy_dir("go2_sata")  # one substep of latency moves its torque out of the band
 
 
 @pytest.fixture(scope="module")
@@ -67,25 +68,38 @@ def within(value: float, reference: float, rel: float) -> bool:
     return abs(value - reference) <= rel * abs(reference)
 
 
-# Walking is chaotic: rounding the lowstate to float32 moves vx by up to 4 % (deploy_mujoco's lockstep loop with
+# Walking is chaotic (go2_sata): rounding the lowstate to float32 moves vx by up to 4 % (deploy_mujoco's lockstep loop with
 # the soft start and float32 sensors perturbed by 1e-7: vx 0.85-0.91, |tau| 6.62-6.69 over 10 runs at 1 m/s), and
 # deploy_go2's soft start, which deploy_mujoco lacks, lowers mean |tau| by 4 % (6.92 -> 6.67). One substep of
 # latency raises it by 22 % (8.45).
 LOCKSTEP_REL = 0.08
 
 
-def test_dds_lockstep_rehearsal_walks_as_deploy_mujoco_in_lockstep(dds):
-    run = rehearse(POLICY, [1.0, 0.0, 0.0], 6.0, lockstep=True)
+def lockstep_walk(policy) -> tuple[dict, dict]:
+    """6 s at 1 m/s in lockstep over DDS from lying, checked to run clean and to agree with deploy_mujoco's
+    lockstep rollout; both figures."""
+    run = rehearse(policy, [1.0, 0.0, 0.0], 6.0, lockstep=True)
     assert run.deploy_rc == 0, run.deploy_out
     ticks = int(re.search(r"loop timing: (\d+) ticks at 200 Hz", run.deploy_out).group(1))
     assert "no trigger" in run.deploy_out and ticks == 1401, run.deploy_out  # 6 s of torque mode, 1 s of damping
     assert "0 dropped for a bad CRC" in run.sim_out and "falls: 0 of 1 robots in 6.0 s" in run.sim_out, run.sim_out
     assert damping_commands(run) == 201  # the 1 s of damping mode that ends every run
     vx, tau = run.figure("achieved")[0], run.figure("torque |tau|")[0]
-    lockstep, latency_1 = (sim2sim.rollout(POLICY, [1.0, 0.0, 0.0], 6.0, latency_substeps=n).figures() for n in (0, 1))
+    lockstep = sim2sim.rollout(policy, [1.0, 0.0, 0.0], 6.0).figures()
     assert within(vx, lockstep["vel"][0], LOCKSTEP_REL), (vx, lockstep["vel"][0])
     assert within(tau, lockstep["tau_mean"], LOCKSTEP_REL), (tau, lockstep["tau_mean"])
+    return {"vx": vx, "tau_mean": tau}, lockstep
+
+
+def test_dds_lockstep_rehearsal_walks_the_robot_policy_at_1_mps_as_deploy_mujoco(dds):
+    rehearsed, _ = lockstep_walk(POLICY)
+    assert rehearsed["vx"] >= 0.8, rehearsed
+
+
+def test_dds_lockstep_stand_in_applies_each_lowcmd_in_the_step_it_arrives(dds):
+    _, lockstep = lockstep_walk(LATENCY_SENSITIVE)
     # a stand-in that applied each lowcmd one physics step late would be latency 1, which the band excludes
+    latency_1 = sim2sim.rollout(LATENCY_SENSITIVE, [1.0, 0.0, 0.0], 6.0, latency_substeps=1).figures()
     assert not within(latency_1["tau_mean"], lockstep["tau_mean"], LOCKSTEP_REL), latency_1["tau_mean"]
 
 
@@ -113,7 +127,7 @@ def ctrl_c_after(seconds: float) -> Rehearsal:
                                   stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                                   preexec_fn=own_core("deploy"))
         first = deploy.stdout.readline()  # printed once the controller and DDS are up
-        assert "go2_sata at 200 Hz on lo" in first, first
+        assert "go2_sata_robot at 200 Hz on lo" in first, first
         time.sleep(seconds)
         deploy.send_signal(signal.SIGINT)
         out = first + deploy.communicate(timeout=60)[0]
