@@ -50,8 +50,9 @@ def fit(actor, history, target, epochs: int, lr: float, mixed_precision: bool) -
 
 
 def load_export(source: PolicySource, settings: EnvSettings):
-    """Env at deployment conditions and a runner whose actor holds an export's networks (critic untrained)."""
-    env, exported = load_exported(source, settings)
+    """Env at deployment conditions with the latency the policy was trained for, and a runner whose actor holds an
+    export's networks (critic untrained)."""
+    env, exported = load_exported(source, settings, trained_latency=True)
     train_cfg = task_registry.get_train_cfg(env.cfg.name)
     settings.apply(task_registry.get_env_cfg(env.cfg.name), train_cfg)  # load_exported set the env's
     runner = deployment_runner(env, train_cfg, resolve_device(settings.rl_device))

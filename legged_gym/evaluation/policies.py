@@ -88,27 +88,32 @@ def load(source: PolicySource, settings: EnvSettings = EnvSettings(), extra_over
     return env, runner.get_inference_policy(runner.device), path
 
 
-def load_exported(source: PolicySource, settings: EnvSettings = EnvSettings(), extra_overrides=()):
+def load_exported(source: PolicySource, settings: EnvSettings = EnvSettings(), extra_overrides=(),
+                  trained_latency: bool = False):
     """Env at deployment conditions and an exported policy, on the task it was exported from."""
     policy = ExportedPolicy(source.export)
     task = policy.spec["task"] or source.task
     env_cfg, train_cfg = task_registry.get_env_cfg(task), task_registry.get_train_cfg(task)
     env_cfg.latency.trained = tuple(policy.spec["control"]["latency"]["trained_substeps"])
-    deployment_overrides(settings, env_cfg, train_cfg, extra_overrides)
+    deployment_overrides(settings, env_cfg, train_cfg, extra_overrides, trained_latency)
     return task_registry.make_env(task, env_cfg), policy
 
 
-def deployment_overrides(settings: EnvSettings, env_cfg, train_cfg, extra_overrides) -> None:
+def deployment_overrides(settings: EnvSettings, env_cfg, train_cfg, extra_overrides,
+                         trained_latency: bool = False) -> None:
     """Deployment conditions, then the caller's settings, then its overrides: the later wins. The latency range
-    the config was trained with is kept for the export before deployment's own applies."""
+    the config was trained with is kept for the export before deployment's own applies; `trained_latency`
+    keeps that range instead of deployment's none (a real robot's latency, for fitting the estimator)."""
     env_cfg.latency.trained = env_cfg.latency.trained or tuple(env_cfg.latency.substeps)
     apply_overrides(env_cfg, DEPLOYMENT)
+    if trained_latency:
+        env_cfg.latency.substeps = env_cfg.latency.trained
     settings.apply(env_cfg, train_cfg)
     apply_overrides(env_cfg, list(extra_overrides))
 
 
 def load_runner(source: PolicySource, settings: EnvSettings = EnvSettings(), extra_overrides=(),
-                velocity_source: str = "estimate"):
+                velocity_source: str = "estimate", trained_latency: bool = False):
     """Env at deployment conditions and a runner restored from a checkpoint, its actor on the estimate
     (or, for diagnosis, `velocity_source="simulator"`: on the simulator's velocity)."""
     env_cfg = task_registry.get_env_cfg(source.task)
@@ -118,7 +123,7 @@ def load_runner(source: PolicySource, settings: EnvSettings = EnvSettings(), ext
     for cfg, name in ((env_cfg, "env.yaml"), (train_cfg, "train.yaml")):
         if (path.parent / name).is_file():
             load_yaml(cfg, path.parent / name)
-    deployment_overrides(settings, env_cfg, train_cfg, extra_overrides)  # ...over the run's own settings
+    deployment_overrides(settings, env_cfg, train_cfg, extra_overrides, trained_latency)  # ...over the run's own
     device = resolve_device(settings.rl_device)
     env = task_registry.make_env(source.task, env_cfg, device=device)
     runner = deployment_runner(env, train_cfg, device, velocity_source)

@@ -11,7 +11,8 @@ policy out as it is deployed (play.py's conditions, the task's command
 sampling), regresses the estimator on the simulator's velocity over those
 rollouts (the paper's supervised regression, separate from PPO), and repeats on
 the aggregated data, so that later rounds see the states the fitted estimator
-leads to. The actor and critic are not touched. The checkpoint is saved with the
+leads to. A policy trained with actuation latency is rolled out with the range
+it was trained for (a robot has it; the gait, and so the estimate, change with it). The actor and critic are not touched. The checkpoint is saved with the
 fitted estimator in a new run folder `<RUN>_estimator/`, next to RUN, for
 play.py, evaluate.py and the export. An exported policy (`--policy`, or
 `--pretrained` for the shipped one) is refitted into a new export,
@@ -61,14 +62,18 @@ def main(argv=None) -> int:
     args = parse_args(argv)
     try:
         policy_source, settings = from_command_line(args)
-        load_from = load_export if policy_source.export is not None else load_runner
-        env, runner, source = load_from(policy_source, settings)
+        if policy_source.export is not None:
+            env, runner, source = load_export(policy_source, settings)
+        else:
+            env, runner, source = load_runner(policy_source, settings, trained_latency=True)
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
     actor, policy = runner.alg._raw_actor, runner.get_inference_policy(runner.device)
     mixed_precision = runner.alg.use_mixed_precision
-    print(f"Fitting the estimator of {source} on {env.num_envs} robots at deployment conditions")
+    lo, hi = (d * env.cfg.sim.dt * 1e3 for d in env.latency_range)
+    print(f"Fitting the estimator of {source} on {env.num_envs} robots at deployment conditions, "
+          f"{lo:g}-{hi:g} ms of actuation latency")
     histories, targets = [], []
     for k in range(1, args.rounds + 1):
         history, target = collect(env, policy, args.seconds)
