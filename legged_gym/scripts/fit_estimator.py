@@ -12,7 +12,8 @@ sampling), regresses the estimator on the simulator's velocity over those
 rollouts (the paper's supervised regression, separate from PPO), and repeats on
 the aggregated data, so that later rounds see the states the fitted estimator
 leads to. A policy trained with actuation latency is rolled out with the range
-it was trained for (a robot has it; the gait, and so the estimate, change with it). The actor and critic are not touched. The checkpoint is saved with the
+it was trained for (a robot has it; the gait, and so the estimate, change with
+it). The actor and critic are not touched. The checkpoint is saved with the
 fitted estimator in a new run folder `<RUN>_estimator/`, next to RUN, for
 play.py, evaluate.py and the export. An exported policy (`--policy`, or
 `--pretrained` for the shipped one) is refitted into a new export,
