@@ -10,9 +10,11 @@ __all__ = ["Actuator", "BiomechanicalActuator", "BiomechanicalActuatorCfg", "Del
 ACTUATORS = {cls.__name__: cls for cls in (BiomechanicalActuator, PDActuator)}
 
 
-def make_actuator(cfg, num_envs: int, torque_bound, dt: float, default_dof_pos, max_delay: int = 0) -> Actuator:
+def make_actuator(cfg, num_envs: int, torque_bound, dt: float, default_dof_pos, max_delay: int = 0,
+                  keep_sent: int = 0) -> Actuator:
     """The actuator class a task's config names (`actuator.class_name`): torque requests (SATA) or joint-position
-    targets (PD); `max_delay`: the most substeps of actuation latency it must hold in flight."""
+    targets (PD); `max_delay`: the most substeps of actuation latency it must hold in flight; `keep_sent`: how
+    many substeps of sent commands the observation reads (`Actuator.sent`)."""
     if cfg.class_name not in ACTUATORS:
         raise ConfigError(f"actuator.class_name '{cfg.class_name}' is not one of {', '.join(ACTUATORS)}.")
-    return ACTUATORS[cfg.class_name](cfg, num_envs, torque_bound, dt, default_dof_pos, max_delay)
+    return ACTUATORS[cfg.class_name](cfg, num_envs, torque_bound, dt, default_dof_pos, max_delay, keep_sent)

@@ -39,8 +39,8 @@ class BiomechanicalActuator(Actuator):
     """Batched actuator state and equations; the torque crosses the wire to the motors (`delay`)."""
 
     def __init__(self, cfg: BiomechanicalActuatorCfg, num_envs: int, torque_bound: torch.Tensor, dt: float,
-                 default_dof_pos: torch.Tensor, max_delay: int = 0):
-        super().__init__(cfg, num_envs, torque_bound, dt, default_dof_pos, max_delay)
+                 default_dof_pos: torch.Tensor, max_delay: int = 0, keep_sent: int = 0):
+        super().__init__(cfg, num_envs, torque_bound, dt, default_dof_pos, max_delay, keep_sent)
         num_joints = torque_bound.shape[0]
         if num_joints % 3:
             raise ValueError(f"Expected hip, thigh, calf per leg; got {num_joints} joints.")

@@ -6,6 +6,8 @@ trained with the command applied at once falls at 15 ms. `Delay` is a ring
 buffer over substeps: the value pushed at substep t comes out at t + d, with
 each robot's own d (resampled at its reset); before the first value a robot
 has pushed, it gets the fill (zeros: no torque, or the PD law's default pose).
+The same buffer answers what was sent at the last few substeps (`recent`): the
+commands still in flight, which a policy may observe.
 """
 
 from dataclasses import dataclass
@@ -24,10 +26,11 @@ class LatencyCfg:
 
 
 class Delay:
-    """`(num_envs, width)` values, each robot's `delay` substeps late; `delay` 0 passes them through unchanged."""
+    """`(num_envs, width)` values, each robot's `delay` substeps late; `delay` 0 passes them through unchanged.
+    `keep`: how many of the newest values `recent` must be able to return."""
 
-    def __init__(self, num_envs: int, width: int, max_delay: int):
-        self.buffer = torch.zeros(max_delay + 1, num_envs, width)
+    def __init__(self, num_envs: int, width: int, max_delay: int, keep: int = 0):
+        self.buffer = torch.zeros(max(max_delay + 1, keep), num_envs, width)
         self.delay = torch.zeros(num_envs, dtype=torch.long)
         self.rows = torch.arange(num_envs)
         self.head = 0
@@ -50,3 +53,11 @@ class Delay:
         self.head = (self.head + 1) % self.buffer.shape[0]
         self.buffer[self.head] = value
         return self.buffer[(self.head - self.delay) % self.buffer.shape[0], self.rows]
+
+    def recent(self, count: int) -> torch.Tensor:
+        """`(num_envs, count, width)`: the values pushed at the last `count` substeps, newest first; zeros for
+        substeps before a robot's reset."""
+        if count > self.buffer.shape[0] or self.max_delay == 0:
+            raise ValueError(f"this Delay keeps {self.buffer.shape[0] if self.max_delay else 0} values, not {count}")
+        rows = (self.head - torch.arange(count)) % self.buffer.shape[0]
+        return self.buffer[rows].transpose(0, 1)

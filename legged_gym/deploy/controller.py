@@ -24,6 +24,9 @@ class Controller:
         self.substeps = max(int(round(1.0 / (c["policy_frequency"] * self.sim_dt))), 1)
         self.action_clip = c["action_clip"]
         self.trained_latency_ms = trained_latency_ms(self.spec)
+        joints = len(self.spec["joint_names"])
+        sent = [e["size"] // joints for e in self.spec["observation"]["entries"] if e["source"] == "actuator.tau_sent"]
+        self.sent_frames = max(sent, default=0)
         self._warm_up()
         self.reset()
 
@@ -39,11 +42,12 @@ class Controller:
         self.observation.reset()
         self.actuator.reset()
         self.action = np.zeros(len(self.spec["joint_names"]))
+        self.sent = np.zeros((self.sent_frames, len(self.action)))  # the last substeps' torques, newest first
         self.velocity_estimate = np.zeros(3)
 
     def act(self, state: RobotState, cmd) -> np.ndarray:
         """The policy's action for this reading; it is held for `substeps` physics substeps."""
-        own = ActuatorState(self.actuator.tau, self.actuator.zeta, self.action)
+        own = ActuatorState(self.actuator.tau, self.actuator.zeta, self.action, self.sent.reshape(-1))
         obs, history = self.observation(state, own, cmd)
         with torch.no_grad():
             hist_t = torch.tensor(history[None], dtype=torch.float32)
@@ -54,4 +58,7 @@ class Controller:
 
     def torques(self, q: np.ndarray, qdot: np.ndarray) -> np.ndarray:
         """One substep's motor torques [N m] for the held action."""
-        return self.actuator.step(self.action, q, qdot)
+        tau = self.actuator.step(self.action, q, qdot)
+        if self.sent_frames:
+            self.sent = np.vstack([tau[None], self.sent[:-1]])
+        return tau

@@ -28,10 +28,12 @@ class RobotState:
 
 @dataclass
 class ActuatorState:
-    """What the robot side itself produced: the last torque, fatigue and action (zeros before the first step)."""
+    """What the robot side itself produced: the last torque, fatigue and action, and the torques of the last
+    substeps, newest first, flattened (zeros before the first step)."""
     tau: np.ndarray
     zeta: np.ndarray
     action: np.ndarray
+    sent: np.ndarray
 
 
 def body_frame(quat: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -51,7 +53,8 @@ def source_values(state: RobotState, own: ActuatorState, cmd: np.ndarray, q_defa
     """Every `source` deploy.json may name, unscaled."""
     return {"imu.gyroscope": state.gyro, "imu.quaternion": projected_gravity(state.quat),
             "imu.accelerometer": state.acc, "joints.position": state.q - q_default, "joints.velocity": state.qdot,
-            "command": cmd, "actuator.tau": own.tau, "actuator.zeta": own.zeta, "policy.action": own.action}
+            "command": cmd, "actuator.tau": own.tau, "actuator.zeta": own.zeta, "policy.action": own.action,
+            "actuator.tau_sent": own.sent}
 
 
 class ObservationBuilder:

@@ -1,6 +1,7 @@
 """Registered tasks: go2_sata, the paper's two ablations, go2_sata_turning (not the paper), go2_sata_fast
 (the paper's method with its growth compressed 4x), go2_sata_fast_turning (both changes), go2_sata_robot
-(that recipe trained under a real Go2's actuation latency) and go2_position (the position-based baseline)."""
+(that recipe trained under a real Go2's actuation latency), go2_sata_robot_sent (the same with the torques still in
+flight in its observation; not the paper) and go2_position (the position-based baseline)."""
 
 from dataclasses import dataclass, field
 
@@ -9,7 +10,7 @@ from legged_gym.envs.base.legged_robot_config import CommandsCfg, RewardScalesCf
 from legged_gym.envs.base.legged_robot_ppo_config import LeggedRobotPPOCfg
 from legged_gym.envs.go2.go2_position import Go2Position
 from legged_gym.envs.go2.go2_position_config import Go2PositionCfg
-from legged_gym.envs.go2.go2_sata import Go2Sata
+from legged_gym.envs.go2.go2_sata import Go2Sata, Go2SataSent
 from legged_gym.envs.go2.go2_sata_config import Go2SataCfg
 from legged_gym.schedules import GrowthCfg
 from legged_gym.utils.task_registry import task_registry
@@ -71,4 +72,5 @@ task_registry.register("go2_sata_turning", Go2Sata, Go2SataTurningCfg, LeggedRob
 task_registry.register("go2_sata_fast", Go2Sata, Go2SataFastCfg, LeggedRobotPPOCfg)
 task_registry.register("go2_sata_fast_turning", Go2Sata, Go2SataFastTurningCfg, LeggedRobotPPOCfg)
 task_registry.register("go2_sata_robot", Go2Sata, Go2SataRobotCfg, LeggedRobotPPOCfg)
+task_registry.register("go2_sata_robot_sent", Go2SataSent, Go2SataRobotCfg, LeggedRobotPPOCfg)
 task_registry.register("go2_position", Go2Position, Go2PositionCfg, LeggedRobotPPOCfg)

@@ -8,7 +8,7 @@ Deployment conditions: G = 1 (tau_end, f_end, full-capacity rewards), the
 actor sees the estimated velocity, no pushes, no action/observation loss, no
 observation noise; `--nominal` also drops the robot's randomization (masses,
 friction, initial joints and fatigue), as deploy_mujoco.py runs it. The policy
-is exported to <run>/exported/ (see legged_gym/utils/export.py) and a summary
+is exported to <run>/exported/ (see legged_gym/deploy/export.py) and a summary
 table is printed. `--policy` plays an exported folder instead of a checkpoint,
 `--pretrained` the one shipped in resources/policies/<task>/.
 """

@@ -1,12 +1,15 @@
 """Train a task with rsl-rl's OnPolicyRunner (unmodified).
 
-    python legged_gym/scripts/train.py --task=go2_sata [--num_envs N] [--max_iterations N] [--resume]
+    python legged_gym/scripts/train.py --task=go2_sata [--num_envs N] [--max_iterations N] [--resume [--widen]]
 
 A run goes to logs/<experiment>/<date_time>_<run_name>/: checkpoints model_<it>.pt
 (with the estimator, its optimizer and the growth step), the resolved configs
 env.yaml and train.yaml, and TensorBoard events (`tensorboard --logdir logs`).
 `--resume` loads the latest run's last checkpoint (or --load_run/--checkpoint)
-into a new run folder and continues the iteration count and the G(t) curve.
+into a new run folder and continues the iteration count and the G(t) curve;
+with `--widen` the checkpoint may come from a task whose observation this one's
+extends at its end (go2_sata_robot -> go2_sata_robot_sent): the new inputs
+start with zero weights (learning/warm_start.py).
 Ctrl-C and SIGTERM (a scheduler's preemption) save a checkpoint of the current
 iteration before exiting.
 
@@ -22,6 +25,7 @@ import torch
 
 from legged_gym.envs import task_registry
 from legged_gym.learning.distributed import DistributedRunner, StopRequest, TrainingStopped, ranks_from_env, share_work
+from legged_gym.learning.warm_start import load_widened
 from legged_gym.utils import cli
 from legged_gym.utils.config import dump_yaml
 from legged_gym.utils.errors import ConfigError
@@ -33,6 +37,9 @@ def parse_args(argv=None):
     p = cli.parser(__doc__.split("\n")[0])
     p.add_argument("--max_iterations", type=int, help="learning iterations to run (default: the task's)")
     p.add_argument("--resume", action="store_true", help="continue from a checkpoint")
+    p.add_argument("--widen", action="store_true",
+                   help="with --resume: the checkpoint's observation lacks terms appended to this task's; "
+                        "they start with zero weights")
     p.add_argument("--log_root", default=str(LOG_ROOT), help="folder of the experiments (default: logs/ here)")
     return p.parse_args(argv)
 
@@ -51,6 +58,8 @@ def setup(args):
     device = resolve_device(args.rl_device)
     if ranks.distributed and device == "cuda":
         device = f"cuda:{ranks.local_rank}"  # each rank its own GPU
+    if args.widen and not args.resume:
+        raise ConfigError("--widen widens the checkpoint --resume loads; add --resume (and --load_run).")
     experiment = train_cfg.runner.experiment_name
     resume_from = find_checkpoint(args.log_root, experiment, args.load_run, args.checkpoint) if args.resume else None
     torch.manual_seed(train_cfg.seed)
@@ -65,7 +74,10 @@ def setup(args):
                                None if log_dir is None else str(log_dir), device)
     runner.alg.stop_request = StopRequest(ranks, device)
     if resume_from is not None:
-        load_checkpoint(runner, resume_from)
+        if args.widen:
+            load_widened(runner, resume_from, env.num_obs, env.get_observations()["critic"].shape[1])
+        else:
+            load_checkpoint(runner, resume_from)
         print(f"Resumed from {resume_from} at iteration {runner.current_learning_iteration}, G = {env.G:.4f}")
     return runner, train_cfg, log_dir
 

@@ -34,3 +34,22 @@ def test_no_latency_passes_the_value_through_as_is():
 def test_a_delay_beyond_the_buffer_is_refused():
     with pytest.raises(ValueError, match="0..2"):
         Delay(2, 1, max_delay=2).reset(torch.arange(2), torch.tensor([1, 3]))
+
+
+def test_recent_gives_the_last_values_sent_newest_first_whatever_each_robots_delay():
+    delay = Delay(num_envs=2, width=1, max_delay=1, keep=3)
+    delay.reset(torch.arange(2), torch.tensor([0, 1]))
+    for t in range(4):
+        delay(torch.full((2, 1), float(t + 1)))
+    assert delay.recent(3)[:, :, 0].tolist() == [[4.0, 3.0, 2.0], [4.0, 3.0, 2.0]]
+    delay.reset(torch.tensor([1]), torch.tensor([1]))
+    delay(torch.full((2, 1), 5.0))
+    assert delay.recent(3)[:, :, 0].tolist() == [[5.0, 4.0, 3.0], [5.0, 0.0, 0.0]]
+
+
+def test_keeping_values_does_not_delay_a_robot_without_latency():
+    delay = Delay(num_envs=1, width=2, max_delay=0, keep=4)
+    value = torch.randn(1, 2)
+    assert torch.equal(delay(value), value)
+    with pytest.raises(ValueError, match="keeps 4"):
+        delay.recent(5)

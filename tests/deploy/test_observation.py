@@ -18,10 +18,11 @@ def recorded_state(env, i: int) -> tuple[RobotState, ActuatorState]:
     n = lambda t: t[i].double().numpy()  # noqa: E731
     return (RobotState(quat=n(env.base_quat), gyro=n(env.base_ang_vel), acc=n(env.imu_acc), q=n(env.dof_pos),
                        qdot=n(env.dof_vel)),
-            ActuatorState(tau=n(env.actuator.tau), zeta=n(env.actuator.zeta), action=n(env.actions)))
+            ActuatorState(tau=n(env.actuator.tau), zeta=n(env.actuator.zeta), action=n(env.actions),
+                          sent=n(env.actuator.sent(frames).flatten(1)) if (frames := env._sent_frames()) else None))
 
 
-@pytest.mark.parametrize("task", ["go2_sata", "go2_position"])
+@pytest.mark.parametrize("task", ["go2_sata", "go2_position", "go2_sata_robot_sent"])
 def test_observation_and_history_from_deploy_json_match_the_env(task, tmp_path):
     env = task_registry.make_env(task, overrides=["env.num_envs=2", "terrain.mesh_type=plane", "sim.threads=1",
                                                   "noise.add_noise=false", "domain_rand.obs_loss_prob=0.0"])
@@ -44,7 +45,7 @@ def test_history_keeps_the_newest_frame_last_and_starts_filled_with_the_first(tm
     spec = json.loads((tmp_path / "deploy.json").read_text())
     builder = ObservationBuilder(spec)
     zeros, ones = np.zeros(12), np.ones(12)
-    own = ActuatorState(zeros, zeros, zeros)
+    own = ActuatorState(zeros, zeros, zeros, None)
     level = np.array([1.0, 0, 0, 0])
     _, first = builder(RobotState(level, np.zeros(3), np.zeros(3), zeros, zeros), own, np.zeros(3))
     _, second = builder(RobotState(level, np.zeros(3), np.zeros(3), zeros, ones), own, np.zeros(3))

@@ -83,3 +83,15 @@ def test_an_export_records_the_range_trained_with_not_the_one_it_is_evaluated_at
     write_deployment(env, tmp_path)
     assert env.latency_range == (0, 0)  # evaluated with the command applied at once...
     assert trained_latency_ms(load_spec(tmp_path)) == (0.0, 25.0)  # ...trained for 0-25 ms
+
+
+def test_the_sent_torques_observation_holds_the_last_five_substeps_torques_newest_first():
+    env = task_registry.make_env("go2_sata_robot_sent", overrides=[
+        "env.num_envs=4", "terrain.mesh_type=plane", "sim.threads=1", "latency.substeps=[0,3]"])
+    _, computed = record_substeps(env, 4)
+    # the critic's copy of the observation: no noise, no observation loss
+    at = env.obs_slices["tau_sent"]
+    sent = env.get_observations()["critic"][:, at].reshape(env.num_envs, 5, env.num_actions)
+    assert torch.equal(sent[:, 0], env.actuator.tau)
+    for k in range(5):
+        assert torch.equal(sent[:, k], computed[-1 - k]), k

@@ -20,3 +20,9 @@ def log_root(tmp_path_factory):
 def position_log_root(tmp_path_factory):
     """A logs/ root holding one go2_position run trained for two iterations (flat, 16 envs)."""
     return tiny_run(tmp_path_factory.mktemp("position_logs"), "go2_position")
+
+
+@pytest.fixture(scope="session")
+def sent_log_root(tmp_path_factory):
+    """A logs/ root holding one go2_sata_robot_sent run trained for two iterations (flat, 16 envs)."""
+    return tiny_run(tmp_path_factory.mktemp("sent_logs"), "go2_sata_robot_sent")

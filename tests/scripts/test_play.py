@@ -10,6 +10,8 @@ import torch
 from onnx.reference import ReferenceEvaluator
 
 from legged_gym.deploy import sim2sim
+from legged_gym.deploy.controller import Controller
+from legged_gym.deploy.observation import RobotState
 from legged_gym.evaluation import playback, policies
 from legged_gym.metrics.summary import Summary
 from legged_gym.scripts import deploy_mujoco, play
@@ -67,6 +69,20 @@ def test_deploy_loop_agrees_with_play(log_root):
     # a two-iteration policy barely moves: loose agreement on velocity, torque and fatigue
     assert abs(summary.figures()["vel"][0] - deployed.figures()["vel"][0]) < 0.15
     assert summary.figures()["tau_mean"] == pytest.approx(deployed.figures()["tau_mean"], rel=0.5)
+
+
+def test_the_controller_of_a_sent_torques_export_keeps_what_it_sent_newest_first(sent_log_root):
+    args = play.parse_args(["--task", "go2_sata_robot_sent", "--log_root", str(sent_log_root), "--num_envs", "1",
+                            "--sim_threads", "1"])
+    env, policy, path = policies.load(*policies.from_command_line(args))
+    controller = Controller(play.export_policy(policy, env, path.parent / "exported"))
+    assert controller.sent_frames == 5
+    q0, zeros = np.asarray(controller.spec["default_joint_pos"]), np.zeros(12)
+    controller.act(RobotState(np.array([1.0, 0, 0, 0]), np.zeros(3), np.array([0, 0, 9.81]), q0, zeros), [1, 0, 0])
+    sent = [controller.torques(q0, zeros).copy() for _ in range(3)]
+    assert np.array_equal(controller.sent, np.stack([*sent[::-1], zeros, zeros]))
+    controller.reset()
+    assert not controller.sent.any()
 
 
 def test_playing_an_export_matches_playing_its_checkpoint(log_root):

@@ -55,6 +55,31 @@ def test_resume_restores_iteration_estimator_and_growth(tmp_path):
     assert log_dir != first
 
 
+def test_widen_starts_the_sent_torques_task_from_a_go2_sata_checkpoint_acting_as_before(tmp_path):
+    assert run(tmp_path, "--max_iterations", "1") == 0
+    saved = torch.load(only_run(tmp_path) / "model_0.pt", weights_only=False)
+    args = train.parse_args(["--task", "go2_sata_robot_sent", "--log_root", str(tmp_path), *TINY, "--resume",
+                             "--widen", "--load_run", str(only_run(tmp_path))])
+    runner, _, _ = train.setup(args)
+    old = saved["actor_state_dict"]["mlp.0.weight"].shape[1]
+    for net, key in ((runner.alg.actor, "actor_state_dict"), (runner.alg.critic, "critic_state_dict")):
+        weight, before = net.state_dict()["mlp.0.weight"], saved[key]["mlp.0.weight"]
+        added = weight.shape[1] - before.shape[1]
+        assert added == 60
+        assert torch.equal(weight[:, :old], before[:, :old]) and torch.equal(weight[:, old + added:], before[:, old:])
+        assert not weight[:, old:old + added].any()
+    moments = [s["exp_avg_sq"].shape for s in runner.alg.optimizer.state_dict()["state"].values()]
+    assert (512, old + 60) in moments and (512, old + 63) in moments
+
+
+@pytest.mark.parametrize("extra, words", [(["--widen"], "add --resume"),
+                                          (["--resume", "--widen"], "--widen needs a checkpoint with fewer")])
+def test_widen_without_resume_or_onto_the_same_observation_is_a_clear_error(tmp_path, capsys, extra, words):
+    assert run(tmp_path, "--max_iterations", "1") == 0
+    assert run(tmp_path, *extra) == 2
+    assert words in capsys.readouterr().err
+
+
 def test_resume_without_runs_is_a_clear_error(tmp_path, capsys):
     assert run(tmp_path, "--resume") == 2
     assert "No run with checkpoints" in capsys.readouterr().err

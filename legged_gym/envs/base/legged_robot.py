@@ -63,7 +63,7 @@ class LeggedRobot:
         self._init_buffers(model)
         self.latency_range = self._latency_range(cfg.latency.substeps)
         self.actuator = make_actuator(cfg.actuator, self.num_envs, torch.from_numpy(self.sim.torque_bound).float(),
-                                      cfg.sim.dt, self.default_dof_pos, self.latency_range[1])
+                                      cfg.sim.dt, self.default_dof_pos, self.latency_range[1], self._sent_frames())
         self.actuator.set_torque_limit(self.growth.tau_limit)
         self._prepare_reward_functions()
         self.reset_idx(torch.arange(self.num_envs))
@@ -71,6 +71,10 @@ class LeggedRobot:
         self.compute_observations()
 
     # ----- robot-specific hooks -------------------------------------------------------------
+    def _sent_frames(self) -> int:
+        """How many substeps of sent commands (`Actuator.sent`) the observation reads; none by default."""
+        return 0
+
     def _joint_ranges(self, joint_names: list[str]) -> dict[str, tuple[float, float]]:
         """Hard joint limits the task imposes, by joint name."""
         raise NotImplementedError

@@ -16,7 +16,7 @@ import torch
 from tensordict import TensorDict
 
 from legged_gym.envs.base.legged_robot import LeggedRobot
-from legged_gym.envs.go2.observations import HISTORY_FRAME, TERMS
+from legged_gym.envs.go2.observations import HISTORY_FRAME, SENT_SOURCE, TERMS
 
 
 class Go2Robot(LeggedRobot):
@@ -52,7 +52,10 @@ class Go2Robot(LeggedRobot):
         self.policy_obs = torch.zeros(self.num_envs, self.num_obs)
 
     def observation_size(self, name: str) -> int:
-        return self.num_actions if TERMS[name].per_joint else 3
+        return (self.num_actions if TERMS[name].per_joint else 3) * TERMS[name].frames
+
+    def _sent_frames(self) -> int:
+        return max((TERMS[t].frames for t in self.OBS_LAYOUT if TERMS[t].robot_source == SENT_SOURCE), default=0)
 
     def observation_scale(self, name: str):
         return TERMS[name].scale(self.cfg.obs_scales)

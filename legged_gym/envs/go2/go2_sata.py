@@ -67,3 +67,11 @@ class Go2Sata(Go2Robot):
 
     def _reward_joint_acc(self):
         return self._joint_acceleration_sq()
+
+
+class Go2SataSent(Go2Sata):
+    """Not the paper: SATA's observation plus the torques sent at the last 5 substeps (`tau_sent`, 60 values).
+    Under actuation latency the paper's observation shows only the newest torque, not the ones still on their
+    way to the motors, so one gait must serve every latency; this observation shows them."""
+
+    OBS_LAYOUT = Go2Sata.OBS_LAYOUT + ("tau_sent",)

@@ -10,6 +10,10 @@ from dataclasses import dataclass
 from typing import Callable, Optional
 
 ACC_SCALE = 0.1  # IMU specific force [m/s^2] to O(1) estimator inputs
+# substeps of sent torques a policy may observe: with up to 25 ms (5 substeps) of actuation latency, every
+# torque not yet at the motors is among the last 5 sent
+SENT_FRAMES = 5
+SENT_SOURCE = "actuator.tau_sent"
 
 
 @dataclass(frozen=True)
@@ -23,6 +27,7 @@ class ObsTerm:
     frame: str
     units: str
     meaning: str
+    frames: int = 1  # values per component: substeps of a record, newest first
 
 
 TERMS = {t.name: t for t in (
@@ -47,6 +52,10 @@ TERMS = {t.name: t for t in (
             "actuator.zeta", "joint", "N m s", "the actuator's fatigue after that substep; zeros at start"),
     ObsTerm("last_action", True, lambda s: 1.0, None, lambda env: env.actions,
             "policy.action", "joint", "1", "the policy's previous output, after the action clip; zeros at start"),
+    ObsTerm("tau_sent", True, lambda s: 1.0, None, lambda env: env.actuator.sent(SENT_FRAMES).flatten(1),
+            SENT_SOURCE, "joint", "N m", f"the actuator's torques at the last {SENT_FRAMES} physics substeps, newest "
+            "first, as sent to the motors: the ones actuation latency still holds back are among them; zeros before "
+            "the first step", frames=SENT_FRAMES),
     ObsTerm("acc", False, lambda s: ACC_SCALE, None, lambda env: env.imu_acc,
             "imu.accelerometer", "base (IMU site)", "m/s^2", "specific force as an accelerometer reads it: "
             "gravity included, +9.81 on z when the robot rests level"),
