@@ -13,7 +13,8 @@ from legged_gym.utils.runs import PRETRAINED_ROOT
 
 
 @pytest.mark.parametrize("task", ["go2_sata", "go2_sata_turning", "go2_sata_fast", "go2_sata_fast_turning",
-                                  "go2_sata_no_biomech", "go2_sata_no_growth", "go2_sata_1000", "go2_sata_robot"])
+                                  "go2_sata_no_biomech", "go2_sata_no_growth", "go2_sata_1000", "go2_sata_robot",
+                                  "go2_sata_robot_sent"])
 def test_shipped_export_is_complete_and_small(task):
     folder = PRETRAINED_ROOT / task
     for name in ("policy.pt", "policy.onnx", "deploy.json", "scene.xml", "README.md"):
@@ -77,6 +78,13 @@ def test_deploy_loop_agrees_with_play_on_the_nominal_robot():
     a, b = played.figures(), deployed.figures()
     assert abs(a["vel"][0] - b["vel"][0]) <= 0.1 * abs(a["vel"][0])
     assert abs(a["tau_mean"] - b["tau_mean"]) <= 0.1 * a["tau_mean"]
+
+
+def test_the_sent_torques_policy_tracks_1_mps_from_its_export_alone_20_ms_late_without_more_torque():
+    on_time, late = (sim2sim.rollout(PRETRAINED_ROOT / "go2_sata_robot_sent", [1.0, 0.0, 0.0], 6.0,
+                                     latency_substeps=d) for d in (0, 4))
+    assert late.falls == 0 and abs(late.figures(skip_s=2.0)["vel"][0] - 1.0) < 0.15
+    assert late.figures()["tau_mean"] < 1.2 * on_time.figures()["tau_mean"]
 
 
 def test_deploy_loop_runs_the_shipped_policy(capsys):
