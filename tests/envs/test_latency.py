@@ -95,3 +95,11 @@ def test_the_sent_torques_observation_holds_the_last_five_substeps_torques_newes
     assert torch.equal(sent[:, 0], env.actuator.tau)
     for k in range(5):
         assert torch.equal(sent[:, k], computed[-1 - k]), k
+
+
+def test_a_reset_clears_the_sent_torques_also_without_latency():
+    env = task_registry.make_env("go2_sata_robot_sent", overrides=[
+        "env.num_envs=2", "terrain.mesh_type=plane", "sim.threads=1", "latency.substeps=[0,0]"])
+    record_substeps(env, 3)
+    env.reset_idx(torch.tensor([0]))
+    assert not env.actuator.sent(5)[0].any() and env.actuator.sent(5)[1].any()

@@ -345,8 +345,9 @@ class LeggedRobot:
         zeta0 = torch.rand(n, self.num_actions, generator=self.gen) * self.cfg.domain_rand.init_fatigue * self.G
         self.actuator.reset(env_ids, zeta0)
         lo, hi = self.latency_range
-        if hi > 0:
-            self.actuator.delay.reset(env_ids, torch.randint(lo, hi + 1, (n,), generator=self.gen))
+        if self.actuator.delay.max_delay > 0:  # it holds values (in flight, or kept for the observation): clear them
+            d = torch.randint(lo, hi + 1, (n,), generator=self.gen) if hi > 0 else torch.zeros(n, dtype=torch.long)
+            self.actuator.delay.reset(env_ids, d)
         self._resample_commands(env_ids)
         self.actions[env_ids] = 0.0
         self.last_dof_vel[env_ids] = 0.0
