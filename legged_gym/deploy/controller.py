@@ -6,7 +6,7 @@ import numpy as np
 import torch
 
 from legged_gym.deploy.actuators import make_actuator
-from legged_gym.deploy.observation import ActuatorState, ObservationBuilder, RobotState
+from legged_gym.deploy.observation import SENT_SOURCE, ActuatorState, ObservationBuilder, RobotState
 from legged_gym.deploy.spec import load_spec, trained_latency_ms
 
 
@@ -25,7 +25,7 @@ class Controller:
         self.action_clip = c["action_clip"]
         self.trained_latency_ms = trained_latency_ms(self.spec)
         joints = len(self.spec["joint_names"])
-        sent = [e["size"] // joints for e in self.spec["observation"]["entries"] if e["source"] == "actuator.tau_sent"]
+        sent = [e["size"] // joints for e in self.spec["observation"]["entries"] if e["source"] == SENT_SOURCE]
         self.sent_frames = max(sent, default=0)
         self._warm_up()
         self.reset()

@@ -14,6 +14,7 @@ import numpy as np
 
 from legged_gym.utils.errors import ConfigError
 
+SENT_SOURCE = "actuator.tau_sent"  # the torques the robot side sent at the last substeps, newest first
 
 
 @dataclass
@@ -54,7 +55,7 @@ def source_values(state: RobotState, own: ActuatorState, cmd: np.ndarray, q_defa
     return {"imu.gyroscope": state.gyro, "imu.quaternion": projected_gravity(state.quat),
             "imu.accelerometer": state.acc, "joints.position": state.q - q_default, "joints.velocity": state.qdot,
             "command": cmd, "actuator.tau": own.tau, "actuator.zeta": own.zeta, "policy.action": own.action,
-            "actuator.tau_sent": own.sent}
+            SENT_SOURCE: own.sent}
 
 
 class ObservationBuilder:
