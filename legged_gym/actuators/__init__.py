@@ -1,11 +1,11 @@
 from legged_gym.actuators.base import Actuator
 from legged_gym.actuators.biomechanical import BiomechanicalActuator, BiomechanicalActuatorCfg
-from legged_gym.actuators.delay import Delay, LatencyCfg
+from legged_gym.actuators.delay import Delay, LatencyCfg, ramped_upper
 from legged_gym.actuators.pd import PDActuator, PDActuatorCfg
 from legged_gym.utils.errors import ConfigError
 
 __all__ = ["Actuator", "BiomechanicalActuator", "BiomechanicalActuatorCfg", "Delay", "LatencyCfg", "PDActuator",
-           "PDActuatorCfg", "make_actuator"]
+           "PDActuatorCfg", "make_actuator", "ramped_upper"]
 
 ACTUATORS = {cls.__name__: cls for cls in (BiomechanicalActuator, PDActuator)}
 

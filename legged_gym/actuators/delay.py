@@ -21,8 +21,18 @@ class LatencyCfg:
     # actuation latency d ~ U{lo..hi} physics substeps (5 ms each), per robot, drawn at every reset;
     # (0, 0): the command reaches the motors in the substep that read the state (the paper's training)
     substeps: tuple[int, int] = (0, 0)
+    # a curriculum: the range's upper end rises from lo to hi in equal steps over this many policy steps of
+    # training (24 per iteration), counted from the run's first step and saved in its checkpoints; 0: all at once
+    ramp_steps: int = 0
     # the range the policy was trained with, when it is evaluated at another (deploy.json records it); None: substeps
     trained: Optional[tuple[int, int]] = None
+
+
+def ramped_upper(lo: int, hi: int, ramp_steps: int, step: int) -> int:
+    """The latency range's upper end `step` policy steps into a ramp of `ramp_steps` from lo to hi."""
+    if ramp_steps <= 0 or step >= ramp_steps:
+        return hi
+    return lo + (hi - lo) * step // ramp_steps
 
 
 class Delay:

@@ -4,9 +4,10 @@ from legged_gym.envs.base.legged_robot_config import SimCfg
 from legged_gym.utils.errors import ConfigError
 
 # full capacity, nothing random but the robot itself, and the command applied at once (issue 28's latency
-# is an explicit condition, `latency_overrides`)
+# is an explicit condition, `latency_overrides`, never a training ramp)
 DEPLOYMENT = ["growth.fixed_G=1.0", "domain_rand.push_robots=false", "domain_rand.action_loss_prob=0",
-              "domain_rand.obs_loss_prob=0", "noise.add_noise=false", "latency.substeps=[0,0]"]
+              "domain_rand.obs_loss_prob=0", "noise.add_noise=false", "latency.substeps=[0,0]",
+              "latency.ramp_steps=0"]
 # the robot of the export's scene.xml: Unitree's masses, friction 1, no fatigue, the exact reset pose
 NOMINAL = ["domain_rand.added_mass_range=[0,0]", "domain_rand.com_offset_x=[0,0]", "domain_rand.com_offset_y=[0,0]",
            "domain_rand.com_offset_z=[0,0]", "domain_rand.link_mass_range=[0,0]", "domain_rand.friction_range=[1,1]",

@@ -3,7 +3,7 @@
 import pytest
 import torch
 
-from legged_gym.actuators import Delay
+from legged_gym.actuators import Delay, ramped_upper
 
 
 def test_each_robot_gets_its_value_its_own_delay_late_and_zeros_before():
@@ -53,3 +53,9 @@ def test_keeping_values_does_not_delay_a_robot_without_latency():
     assert torch.equal(delay(value), value)
     with pytest.raises(ValueError, match="keeps 4"):
         delay.recent(5)
+
+
+def test_a_latency_ramp_raises_the_upper_end_in_equal_steps_and_then_holds_it():
+    uppers = [ramped_upper(1, 5, ramp_steps=8, step=t) for t in range(11)]
+    assert uppers == [1, 1, 2, 2, 3, 3, 4, 4, 5, 5, 5]
+    assert ramped_upper(0, 5, ramp_steps=0, step=0) == 5  # no ramp: the whole range at once

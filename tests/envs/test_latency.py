@@ -49,6 +49,19 @@ def test_a_reset_draws_a_new_delay_and_empties_what_was_in_flight(make_env):
     assert (sent[:, 0] == 0).all() and (sent[:, 1] != 0).any()
 
 
+def test_a_latency_ramp_draws_only_the_narrow_range_early_and_a_checkpoint_keeps_how_far_it_is(make_env):
+    env = make_env("latency.substeps=[0,4]", "latency.ramp_steps=4", num_envs=64)
+    assert not env.actuator.delay.delay.any()  # step 0: only the range's lower end
+    for _ in range(4):
+        env.step(torch.zeros(env.num_envs, env.num_actions))
+    env.reset_idx(torch.arange(env.num_envs))
+    assert set(env.actuator.delay.delay.tolist()) == {0, 1, 2, 3, 4}
+    resumed = make_env("latency.substeps=[0,4]", "latency.ramp_steps=4", num_envs=64)
+    resumed.load_state_dict(env.state_dict())
+    resumed.reset_idx(torch.arange(resumed.num_envs))
+    assert resumed.latency_step == 4 and resumed.actuator.delay.delay.max() == 4
+
+
 def test_the_pd_target_crosses_the_wire_late_and_the_law_uses_the_current_joint_state():
     env = task_registry.make_env("go2_position", overrides=["env.num_envs=2", "terrain.mesh_type=plane",
                                                             "sim.threads=1", "latency.substeps=[2,2]"])

@@ -18,7 +18,7 @@ import numpy as np
 import torch
 from tensordict import TensorDict
 
-from legged_gym.actuators import make_actuator
+from legged_gym.actuators import make_actuator, ramped_upper
 from legged_gym.envs.base.legged_robot_config import LeggedRobotCfg
 from legged_gym.schedules import Growth
 from legged_gym.sim.batch_sim import BatchSim, build_spec, compile_spec, motor_joints
@@ -62,6 +62,7 @@ class LeggedRobot:
         self._randomize_dynamics()
         self._init_buffers(model)
         self.latency_range = self._latency_range(cfg.latency.substeps)
+        self.latency_step = 0  # policy steps into the latency ramp (`latency.ramp_steps`)
         self.actuator = make_actuator(cfg.actuator, self.num_envs, torch.from_numpy(self.sim.torque_bound).float(),
                                       cfg.sim.dt, self.default_dof_pos, self.latency_range[1], self._sent_frames())
         self.actuator.set_torque_limit(self.growth.tau_limit)
@@ -198,11 +199,12 @@ class LeggedRobot:
         return int(np.ceil(self.cfg.env.episode_length_s * self.growth.f_policy))
 
     def state_dict(self) -> dict:
-        """Environment state a training checkpoint must restore: the growth step."""
-        return {"growth": self.growth.state_dict()}
+        """Environment state a training checkpoint must restore: the growth step and how far the latency ramp is."""
+        return {"growth": self.growth.state_dict(), "latency_step": self.latency_step}
 
     def load_state_dict(self, state: dict) -> None:
         self.growth.load_state_dict(state["growth"])
+        self.latency_step = int(state.get("latency_step", 0))  # a run from before the ramp starts it afresh
 
     # ----- rsl-rl VecEnv ---------------------------------------------------------------------
     def get_observations(self) -> TensorDict:
@@ -215,6 +217,7 @@ class LeggedRobot:
         self.actuator.lose_actions(lost)
         self.actuator.set_torque_limit(self.growth.tau_limit)
         substeps = self.growth.substeps()
+        self.latency_step += 1
         diverged = np.zeros(self.num_envs, dtype=bool)
         for _ in range(substeps):
             q = torch.nan_to_num(torch.from_numpy(self.sim.qpos[:, 7:]).float(), 0.0, 0.0, 0.0)
@@ -250,7 +253,9 @@ class LeggedRobot:
                 "Growth/policy_frequency": self.growth.f_policy, "Growth/step": float(self.growth.step_count),
                 "Sim/diverged_total": float(self.diverged_count),
                 "Metrics/base_height": self.base_height.mean().item(),
-                "Metrics/standing_fraction": (self.base_height > 0.2).float().mean().item()}
+                "Metrics/standing_fraction": (self.base_height > 0.2).float().mean().item(),
+                "Latency/max_substeps": float(ramped_upper(*self.latency_range, self.cfg.latency.ramp_steps,
+                                                           self.latency_step))}
 
     def _update_commands_and_pushes(self) -> None:
         every = max(int(round(self.cfg.commands.resampling_time_s * self.growth.f_policy)), 1)
@@ -345,6 +350,7 @@ class LeggedRobot:
         zeta0 = torch.rand(n, self.num_actions, generator=self.gen) * self.cfg.domain_rand.init_fatigue * self.G
         self.actuator.reset(env_ids, zeta0)
         lo, hi = self.latency_range
+        hi = ramped_upper(lo, hi, self.cfg.latency.ramp_steps, self.latency_step)
         if self.actuator.delay.max_delay > 0:  # it holds values (in flight, or kept for the observation): clear them
             d = torch.randint(lo, hi + 1, (n,), generator=self.gen) if hi > 0 else torch.zeros(n, dtype=torch.long)
             self.actuator.delay.reset(env_ids, d)
