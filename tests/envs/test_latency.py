@@ -84,6 +84,8 @@ def test_the_pd_target_crosses_the_wire_late_and_the_law_uses_the_current_joint_
 def test_a_bad_latency_range_is_a_clear_error(make_env):
     with pytest.raises(ConfigError, match="latency.substeps"):
         make_env("latency.substeps=[3,1]")
+    with pytest.raises(ConfigError, match="latency.ramp_steps"):
+        make_env("latency.ramp_steps=-1")
 
 
 def test_an_export_records_the_range_trained_with_not_the_one_it_is_evaluated_at(tmp_path):

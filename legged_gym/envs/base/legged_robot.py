@@ -62,6 +62,9 @@ class LeggedRobot:
         self._randomize_dynamics()
         self._init_buffers(model)
         self.latency_range = self._latency_range(cfg.latency.substeps)
+        if cfg.latency.ramp_steps < 0:
+            raise ConfigError(f"latency.ramp_steps must be 0 (no ramp) or a number of policy steps, "
+                              f"got {cfg.latency.ramp_steps}.")
         self.latency_step = 0  # policy steps into the latency ramp (`latency.ramp_steps`)
         self.actuator = make_actuator(cfg.actuator, self.num_envs, torch.from_numpy(self.sim.torque_bound).float(),
                                       cfg.sim.dt, self.default_dof_pos, self.latency_range[1], self._sent_frames())
