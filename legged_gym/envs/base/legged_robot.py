@@ -201,6 +201,11 @@ class LeggedRobot:
     def max_episode_length(self) -> int:
         return int(np.ceil(self.cfg.env.episode_length_s * self.growth.f_policy))
 
+    @property
+    def latency_upper(self) -> int:
+        """The upper end of the latency range a reset draws from now (`latency.ramp_steps` raises it)."""
+        return ramped_upper(*self.latency_range, self.cfg.latency.ramp_steps, self.latency_step)
+
     def state_dict(self) -> dict:
         """Environment state a training checkpoint must restore: the growth step and how far the latency ramp is."""
         return {"growth": self.growth.state_dict(), "latency_step": self.latency_step}
@@ -257,8 +262,7 @@ class LeggedRobot:
                 "Sim/diverged_total": float(self.diverged_count),
                 "Metrics/base_height": self.base_height.mean().item(),
                 "Metrics/standing_fraction": (self.base_height > 0.2).float().mean().item(),
-                "Latency/max_substeps": float(ramped_upper(*self.latency_range, self.cfg.latency.ramp_steps,
-                                                           self.latency_step))}
+                "Latency/max_substeps": float(self.latency_upper)}
 
     def _update_commands_and_pushes(self) -> None:
         every = max(int(round(self.cfg.commands.resampling_time_s * self.growth.f_policy)), 1)
@@ -352,8 +356,7 @@ class LeggedRobot:
         self.sim.reset(ids, qpos, np.zeros((n, self.sim.model.nv)))
         zeta0 = torch.rand(n, self.num_actions, generator=self.gen) * self.cfg.domain_rand.init_fatigue * self.G
         self.actuator.reset(env_ids, zeta0)
-        lo, hi = self.latency_range
-        hi = ramped_upper(lo, hi, self.cfg.latency.ramp_steps, self.latency_step)
+        lo, hi = self.latency_range[0], self.latency_upper
         if self.actuator.delay.max_delay > 0:  # it holds values (in flight, or kept for the observation): clear them
             d = torch.randint(lo, hi + 1, (n,), generator=self.gen) if hi > 0 else torch.zeros(n, dtype=torch.long)
             self.actuator.delay.reset(env_ids, d)
