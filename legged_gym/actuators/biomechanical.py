@@ -12,6 +12,13 @@ Each stage can be switched off for the paper's ablations. The Hill factor is
 unbounded above (a joint moving against its activation exceeds 1), so only the
 motor's own torque bound (its MJCF ctrlrange) clips tau; the clipped tau is what
 the policy observes, and what the motors get `latency` substeps later (`delay.py`).
+
+Where the Hill stage runs (`hill_on_motor`): its velocity term is a damping
+gain, tau_limit alpha (1 - sign(alpha) qdot / qdot_limit) = r - kd qdot with the
+request r = tau_limit alpha and kd = |r| / qdot_limit, which a Go2's motor driver
+applies itself (lowcmd: tau + kd (dq - qdot) with dq = 0). Sent that way, only r
+and kd cross the wire and are late; the damping meets that instant's qdot, as
+the PD baseline's law does. Without latency both are the same torque, bit for bit.
 """
 
 from dataclasses import dataclass
@@ -33,6 +40,8 @@ class BiomechanicalActuatorCfg:
     smoothing: bool = True  # off: alpha_t = alpha_cur
     hill: bool = True  # off: tau = tau_limit * alpha
     fatigue: bool = True  # off: zeta = 0
+    # the Hill stage on the motor driver, as its damping gain: the request and kd are late, qdot is not (above)
+    hill_on_motor: bool = False
 
 
 class BiomechanicalActuator(Actuator):
@@ -69,13 +78,18 @@ class BiomechanicalActuator(Actuator):
         alpha = cfg.gamma * alpha_cur + (1.0 - cfg.gamma) * self.alpha if cfg.smoothing else alpha_cur
         # action loss: the activation keeps its previous value
         self.alpha = torch.where(hold.unsqueeze(1), self.alpha, alpha)
-        tau = tau_limit * self.alpha
-        if cfg.hill:
-            tau = tau * (1.0 - torch.sign(self.alpha) * qdot / self.qdot_limit)
-        self.tau = torch.clamp(tau, -self.torque_bound, self.torque_bound)
+        request = tau_limit * self.alpha
+        self.tau = self._motor_law(request, qdot)
         if cfg.fatigue:
             self.zeta = (self.zeta + self.tau.abs() * self.dt) * cfg.beta
+        if cfg.hill_on_motor:
+            return self._motor_law(self.delay(request), qdot)
         return self.delay(self.tau)
+
+    def _motor_law(self, request: torch.Tensor, qdot: torch.Tensor) -> torch.Tensor:
+        """The Hill stage and the motor's bound on a torque request (r - kd qdot, kd = |r| / qdot_limit)."""
+        tau = request * (1.0 - torch.sign(request) * qdot / self.qdot_limit) if self.cfg.hill else request
+        return torch.clamp(tau, -self.torque_bound, self.torque_bound)
 
     def torque_request(self, action: torch.Tensor) -> torch.Tensor:
         """The policy's request in torque units, kappa a (what the paper plots against tau)."""
@@ -91,5 +105,8 @@ class BiomechanicalActuator(Actuator):
                               "zeta = (zeta_prev + |tau| * sim_dt) * beta"],
                 "stages": {"activation": cfg.activation, "smoothing": cfg.smoothing, "hill": cfg.hill,
                            "fatigue": cfg.fatigue},
+                "hill_on_motor": cfg.hill_on_motor and cfg.hill,
+                "lowcmd": ("tau = tau_limit * alpha, kd = |tau| / qdot_limit: the motor driver applies the Hill "
+                           "stage, tau - kd * qdot" if cfg.hill_on_motor and cfg.hill else "tau, kd = 0"),
                 "kappa": cfg.kappa, "gamma": cfg.gamma, "beta": cfg.beta, "tau_limit": tau_limit,
                 "qdot_limit": self.qdot_limit.tolist(), "torque_bound": self.torque_bound.tolist()}

@@ -2,10 +2,25 @@
 
 Each runs every physics substep (sim_dt) with the policy's action held, on the
 joint state of that substep; `tau` is the torque it produced last (after the
-clip), the value the next observation reports.
+clip), the value the next observation reports. What it returns is the command
+for the motor drivers (`MotorCommand`): that torque, or, for an export whose Hill
+stage runs on the motor (`hill_on_motor`), the torque request and its damping gain.
 """
 
+from dataclasses import dataclass
+
 import numpy as np
+
+
+@dataclass
+class MotorCommand:
+    """One substep's lowcmd per joint: the motor driver applies clip(tau - kd qdot, -bound, bound) with its own
+    qdot of the moment the command arrives."""
+    tau: np.ndarray
+    kd: np.ndarray
+
+    def torque(self, qdot: np.ndarray, bound: np.ndarray) -> np.ndarray:
+        return np.clip(self.tau - self.kd * qdot, -bound, bound)
 
 
 class BiomechanicalActuator:
@@ -13,6 +28,7 @@ class BiomechanicalActuator:
         a = spec["actuator"]
         self.kappa, self.gamma, self.beta, self.tau_limit = a["kappa"], a["gamma"], a["beta"], a["tau_limit"]
         self.stages = a["stages"]
+        self.hill_on_motor = a.get("hill_on_motor", False)  # exports from before it ran the Hill stage here
         self.qdot_limit, self.bound = np.array(a["qdot_limit"]), np.array(a["torque_bound"])
         self.dt = spec["control"]["sim_dt"]
         self.reset()
@@ -26,17 +42,20 @@ class BiomechanicalActuator:
         if self.stages["smoothing"]:
             alpha = self.gamma * alpha + (1 - self.gamma) * self.alpha
         self.alpha = alpha
-        tau = self.tau_limit * alpha
-        if self.stages["hill"]:
-            tau = tau * (1 - np.sign(alpha) * qdot / self.qdot_limit)
+        request = self.tau_limit * alpha
+        tau = request * (1 - np.sign(alpha) * qdot / self.qdot_limit) if self.stages["hill"] else request
         self.tau = np.clip(tau, -self.bound, self.bound)
         if self.stages["fatigue"]:
             self.zeta = (self.zeta + np.abs(self.tau) * self.dt) * self.beta
-        return self.tau
+        if self.hill_on_motor:
+            return MotorCommand(request, np.abs(request) / self.qdot_limit)
+        return MotorCommand(self.tau, np.zeros_like(self.tau))
 
 
 class PDActuator:
     """No fatigue: zeta stays 0."""
+
+    hill_on_motor = False
 
     def __init__(self, spec: dict):
         a = spec["actuator"]
@@ -50,7 +69,7 @@ class PDActuator:
     def step(self, action: np.ndarray, q: np.ndarray, qdot: np.ndarray) -> np.ndarray:
         target = self.q0 + self.scale * action
         self.tau = np.clip(self.kp * (target - q) - self.kd * qdot, -self.bound, self.bound)
-        return self.tau
+        return MotorCommand(self.tau, np.zeros_like(self.tau))
 
 
 ACTUATORS = {"biomechanical": BiomechanicalActuator, "pd": PDActuator}

@@ -5,7 +5,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from legged_gym.deploy.actuators import make_actuator
+from legged_gym.deploy.actuators import MotorCommand, make_actuator
 from legged_gym.deploy.observation import SENT_SOURCE, ActuatorState, ObservationBuilder, RobotState
 from legged_gym.deploy.spec import load_spec, trained_latency_ms
 
@@ -42,7 +42,7 @@ class Controller:
         self.observation.reset()
         self.actuator.reset()
         self.action = np.zeros(len(self.spec["joint_names"]))
-        self.sent = np.zeros((self.sent_frames, len(self.action)))  # the last substeps' torques, newest first
+        self.sent = np.zeros((self.sent_frames, len(self.action)))  # the last substeps' sent torques, newest first
         self.velocity_estimate = np.zeros(3)
 
     def act(self, state: RobotState, cmd) -> np.ndarray:
@@ -56,9 +56,9 @@ class Controller:
         self.action = np.clip(action.astype(np.float64), -self.action_clip, self.action_clip)
         return self.action
 
-    def torques(self, q: np.ndarray, qdot: np.ndarray) -> np.ndarray:
-        """One substep's motor torques [N m] for the held action."""
-        tau = self.actuator.step(self.action, q, qdot)
+    def motor_command(self, q: np.ndarray, qdot: np.ndarray) -> MotorCommand:
+        """One substep's command to the motor drivers for the held action."""
+        command = self.actuator.step(self.action, q, qdot)
         if self.sent_frames:
-            self.sent = np.vstack([tau[None], self.sent[:-1]])
-        return tau
+            self.sent = np.vstack([command.tau[None], self.sent[:-1]])
+        return command

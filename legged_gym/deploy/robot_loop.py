@@ -22,6 +22,7 @@ from typing import Optional
 
 import numpy as np
 
+from legged_gym.deploy.actuators import MotorCommand
 from legged_gym.deploy.controller import Controller
 from legged_gym.deploy.safety import LoopTiming, SafetyLayer
 from legged_gym.deploy.unitree import Go2Link, Reading, state_from_lowstate
@@ -115,14 +116,14 @@ def run(controller: Controller, link: Go2Link, safety: SafetyLayer, command, sec
             link.send(zeros, kd=safety.cfg.damping)
         else:
             if t < policy_from:
-                tau = stand_up_torques(q_default, q_start, state, t)
+                motors = MotorCommand(stand_up_torques(q_default, q_start, state, t), zeros)
             else:
                 if policy_ticks % controller.substeps == 0:
                     controller.act(state, command)
                     result.velocity_estimates.append(controller.velocity_estimate.copy())
                 policy_ticks += 1
-                tau = controller.torques(state.q, state.qdot)
-            link.send(safety.cap(tau, t))
+                motors = controller.motor_command(state.q, state.qdot)
+            link.send(safety.cap(motors.tau, t), motors.kd)
         result.timing.record(now, time.monotonic())
     result.reason, result.at = safety.tripped, safety.tripped_at
     return result

@@ -10,6 +10,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from legged_gym.deploy.actuators import MotorCommand
 from legged_gym.deploy.controller import Controller
 from legged_gym.deploy.observation import RobotState, body_frame, projected_gravity
 from legged_gym.metrics.falls import FallDetector
@@ -25,8 +26,8 @@ def read_sensors(model: mujoco.MjModel, data: mujoco.MjData, qadr, dadr) -> Robo
 
 
 def rollout(export_dir: Path, command, seconds: float, latency_substeps: int = 0) -> Summary:
-    """`latency_substeps`: each torque reaches the motors this many physics substeps after the state it was
-    computed from (0: at once, as in training)."""
+    """`latency_substeps`: each motor command reaches the motors this many physics substeps after the state it
+    was computed from (0: at once, as in training); the motors apply it with their qdot of that moment."""
     controller = Controller(export_dir)
     spec = controller.spec
     model = mujoco.MjModel.from_xml_path(str(export_dir / spec["scene"]))
@@ -39,13 +40,14 @@ def rollout(export_dir: Path, command, seconds: float, latency_substeps: int = 0
     f = spec["control"]["policy_frequency"]
     summary = Summary(robots=1, seconds=seconds)
     falls, policy_dt = FallDetector(1), controller.sim_dt * controller.substeps
-    in_flight = deque([np.zeros(len(qadr))] * latency_substeps)
+    nothing = MotorCommand(np.zeros(len(qadr)), np.zeros(len(qadr)))
+    in_flight, bound = deque([nothing] * latency_substeps), np.asarray(spec["actuator"]["torque_bound"])
     for _ in range(int(round(seconds * f))):
         v = body_frame(data.qpos[3:7], data.qvel[0:3])
         controller.act(read_sensors(model, data, qadr, dadr), cmd)
         for _ in range(controller.substeps):
-            in_flight.append(controller.torques(data.qpos[qadr], data.qvel[dadr]).copy())
-            data.ctrl[:] = in_flight.popleft()
+            in_flight.append(controller.motor_command(data.qpos[qadr], data.qvel[dadr]))
+            data.ctrl[:] = in_flight.popleft().torque(data.qvel[dadr], bound)
             mujoco.mj_step(model, data)
         falls.update(np.array([data.qpos[2]]), np.array([projected_gravity(data.qpos[3:7])[2] > 0]), policy_dt)
         summary.falls = falls.count

@@ -2,9 +2,10 @@
 
 The SDK orders the 12 motors leg by leg FR, FL, RR, RL (hip, thigh, calf each);
 the policy orders its joints as deploy.json's `joint_names` (FL, FR, RL, RR).
-Low-level torque mode: every motor in servo mode with kp = kd = 0 and the
-torque in `tau`; damping mode: kp = 0, kd > 0, tau = 0. The robot ignores a
-`lowcmd` whose CRC is wrong.
+Low-level torque mode: every motor in servo mode with kp = 0, the torque in
+`tau` and kd = 0, or, for a policy whose Hill stage runs on the motor, its
+damping gain in `kd` (the driver applies tau - kd qdot); damping mode: kp = 0,
+kd > 0, tau = 0. The robot ignores a `lowcmd` whose CRC is wrong.
 
 `Go2Link.latest` is the newest reading (the real-time loop's); `Go2Link.wait_for_new`
 waits for a reading of a tick it has not returned yet (the lockstep loop's, against
@@ -162,13 +163,15 @@ class Go2Link:
         raise ConfigError(f"no rt/lowstate arrived in {timeout_s:.0f} s: is the robot (or go2_dds_sim.py) on "
                           "this network interface and DDS domain?")
 
-    def send(self, tau: np.ndarray, kd: float = 0.0) -> None:
-        """Torque mode (kd = 0) or damping mode (tau = 0, kd > 0) on the policy's joints."""
+    def send(self, tau: np.ndarray, kd=0.0) -> None:
+        """Torque mode (kd = 0), torque with the Hill stage's damping (kd per joint, `MotorCommand`), or damping
+        mode (tau = 0, kd > 0) on the policy's joints."""
         if self._pub is None:
             return
+        kd = np.broadcast_to(np.asarray(kd, dtype=np.float64), (len(self.motors),))
         for j, i in enumerate(self.motors):
             m = self._cmd.motor_cmd[i]
-            m.mode, m.q, m.dq, m.kp, m.kd, m.tau = SERVO_MODE, 0.0, 0.0, 0.0, float(kd), float(tau[j])
+            m.mode, m.q, m.dq, m.kp, m.kd, m.tau = SERVO_MODE, 0.0, 0.0, 0.0, float(kd[j]), float(tau[j])
         self._cmd.crc = lowcmd_crc(self._cmd)
         self._pub.Write(self._cmd)
 

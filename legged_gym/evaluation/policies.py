@@ -95,6 +95,8 @@ def load_exported(source: PolicySource, settings: EnvSettings = EnvSettings(), e
     task = policy.spec["task"] or source.task
     env_cfg, train_cfg = task_registry.get_env_cfg(task), task_registry.get_train_cfg(task)
     env_cfg.latency.trained = tuple(policy.spec["control"]["latency"]["trained_substeps"])
+    if policy.spec["actuator"]["type"] == "biomechanical":  # where its Hill stage ran when it was exported
+        env_cfg.actuator.hill_on_motor = policy.spec["actuator"].get("hill_on_motor", False)
     deployment_overrides(settings, env_cfg, train_cfg, extra_overrides, trained_latency)
     return task_registry.make_env(task, env_cfg), policy
 

@@ -86,7 +86,8 @@ def main(argv=None) -> int:
         lo, hi = controller.trained_latency_ms
         print(f"{export_dir}: {controller.spec['task']} at {1 / controller.sim_dt:.0f} Hz on {args.net}, "
               f"command {args.command}{', dry run' if args.dry_run else ''}; trained for {lo:g}-{hi:g} ms of "
-              "actuation latency", flush=True)
+              f"actuation latency{'; Hill stage on the motors (kd)' if controller.actuator.hill_on_motor else ''}",
+              flush=True)
         result = run(controller, link, safety, args.command, args.seconds, stop, args.lockstep)
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)

@@ -83,3 +83,36 @@ def test_reset_clears_selected_envs_and_sets_initial_fatigue():
     act.reset(torch.tensor([1]), torch.full((1, 12), 0.1))
     assert (act.alpha[1] == 0).all() and (act.alpha[0] != 0).all()
     assert torch.allclose(act.zeta[1], torch.full((12,), 0.1))
+
+
+def late(hill_on_motor: bool, delay: int):
+    act = BiomechanicalActuator(BiomechanicalActuatorCfg(hill_on_motor=hill_on_motor), 2, BOUND, dt=0.005,
+                                default_dof_pos=Q[0], max_delay=2)
+    act.delay.reset(torch.arange(2), torch.tensor([delay, delay]))
+    return act
+
+
+def test_on_the_motor_a_late_torque_request_meets_the_joint_velocity_of_the_moment_it_arrives():
+    act, qlim = late(True, 2), torch.tensor([30.1, 30.1, 20.07] * 4)
+    gen = torch.Generator().manual_seed(0)
+    requests, out = [], []
+    for _ in range(5):
+        qdot = torch.randn(2, 12, generator=gen) * 10
+        tau = compute(act, torch.randn(2, 12, generator=gen) * 3, qdot, 20.0)
+        requests.append(20.0 * act.alpha)
+        out.append((tau, qdot))
+    for t, (tau, qdot) in enumerate(out):
+        r = requests[t - 2] if t >= 2 else torch.zeros(2, 12)
+        assert torch.allclose(tau, torch.clamp(r * (1 - torch.sign(r) * qdot / qlim), -BOUND, BOUND))
+    # the observed torque is the controller's own, with the velocity it read
+    assert torch.allclose(act.tau, torch.clamp(requests[-1] * (1 - torch.sign(requests[-1]) * out[-1][1] / qlim),
+                                               -BOUND, BOUND))
+
+
+def test_without_latency_the_hill_stage_on_the_motor_gives_the_same_torque_bit_for_bit():
+    on, off = late(True, 0), late(False, 0)
+    gen = torch.Generator().manual_seed(1)
+    for _ in range(4):
+        a, qdot = torch.randn(2, 12, generator=gen) * 3, torch.randn(2, 12, generator=gen) * 10
+        assert torch.equal(compute(on, a, qdot, 20.0), compute(off, a, qdot, 20.0))
+        assert torch.equal(on.zeta, off.zeta)

@@ -79,7 +79,7 @@ def test_the_controller_of_a_sent_torques_export_keeps_what_it_sent_newest_first
     assert controller.sent_frames == 5
     q0, zeros = np.asarray(controller.spec["default_joint_pos"]), np.zeros(12)
     controller.act(RobotState(np.array([1.0, 0, 0, 0]), np.zeros(3), np.array([0, 0, 9.81]), q0, zeros), [1, 0, 0])
-    sent = [controller.torques(q0, zeros).copy() for _ in range(3)]
+    sent = [controller.motor_command(q0, zeros).tau.copy() for _ in range(3)]
     assert np.array_equal(controller.sent, np.stack([*sent[::-1], zeros, zeros]))
     controller.reset()
     assert not controller.sent.any()
