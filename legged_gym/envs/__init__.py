@@ -1,7 +1,8 @@
 """Registered tasks: go2_sata, the paper's two ablations, go2_sata_turning (not the paper), go2_sata_fast
 (the paper's method with its growth compressed 4x), go2_sata_fast_turning (both changes), go2_sata_robot
-(that recipe trained under a real Go2's actuation latency), go2_sata_robot_sent (the same with the torques still in
-flight in its observation; not the paper) and go2_position (the position-based baseline)."""
+(that recipe trained under a real Go2's actuation latency, its Hill stage on the motors), go2_sata_robot_sent (the
+latency with the whole torque on the wire and the torques still in flight in its observation; not the paper) and
+go2_position (the position-based baseline)."""
 
 from dataclasses import dataclass, field
 
@@ -58,11 +59,18 @@ class Go2SataFastTurningCfg(Go2SataTurningCfg):
 
 
 @dataclass
-class Go2SataRobotCfg(Go2SataFastTurningCfg):
-    """go2_sata_fast_turning trained for a real Go2: each episode's torques reach the motors 0 to 25 ms
-    (0-5 substeps) after the state they were computed from. A policy trained with none falls at 15 ms
-    (issue 28); 25, not 20, so that 20 ms lies inside the trained range rather than at its edge."""
+class Go2SataLatencyCfg(Go2SataFastTurningCfg):
+    """go2_sata_fast_turning trained for a real Go2 with the whole torque on the wire: each episode's torques
+    reach the motors 0 to 25 ms (0-5 substeps) after the state they were computed from. A policy trained with
+    none falls at 15 ms (issue 28); 25, not 20, so that 20 ms lies inside the trained range, not at its edge."""
     latency: LatencyCfg = field(default_factory=lambda: LatencyCfg(substeps=(0, 5)))
+
+
+@dataclass
+class Go2SataRobotCfg(Go2SataLatencyCfg):
+    """The same latency with the Hill stage on the motor drivers (`actuator.hill_on_motor`): the torque request
+    and its damping gain are late, the damping meets the joint velocity of the moment (docs/latency.md)."""
+    actuator: BiomechanicalActuatorCfg = field(default_factory=lambda: BiomechanicalActuatorCfg(hill_on_motor=True))
 
 
 task_registry.register("go2_sata", Go2Sata, Go2SataCfg, LeggedRobotPPOCfg)
@@ -72,5 +80,5 @@ task_registry.register("go2_sata_turning", Go2Sata, Go2SataTurningCfg, LeggedRob
 task_registry.register("go2_sata_fast", Go2Sata, Go2SataFastCfg, LeggedRobotPPOCfg)
 task_registry.register("go2_sata_fast_turning", Go2Sata, Go2SataFastTurningCfg, LeggedRobotPPOCfg)
 task_registry.register("go2_sata_robot", Go2Sata, Go2SataRobotCfg, LeggedRobotPPOCfg)
-task_registry.register("go2_sata_robot_sent", Go2SataSent, Go2SataRobotCfg, LeggedRobotPPOCfg)
+task_registry.register("go2_sata_robot_sent", Go2SataSent, Go2SataLatencyCfg, LeggedRobotPPOCfg)
 task_registry.register("go2_position", Go2Position, Go2PositionCfg, LeggedRobotPPOCfg)

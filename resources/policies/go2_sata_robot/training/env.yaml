@@ -1,5 +1,5 @@
 env:
-  num_envs: 1024
+  num_envs: 4096
   episode_length_s: 10.0
   seed: 1
   clip_actions: 100.0
@@ -60,6 +60,7 @@ init_state:
   stand_thigh: 0.8
   stand_calf: -1.5
 actuator:
+  class_name: BiomechanicalActuator
   kappa: 5.0
   gamma: 0.6
   beta: 0.9
@@ -71,10 +72,13 @@ actuator:
   smoothing: true
   hill: true
   fatigue: true
+  hill_on_motor: true
 latency:
   substeps:
   - 0
   - 5
+  ramp_steps: 0
+  trained: null
 growth:
   k: 0.00012
   t0: 6000.0

@@ -1,9 +1,9 @@
 runner:
   num_steps_per_env: 24
-  max_iterations: 1500
+  max_iterations: 300
   save_interval: 50
   experiment_name: go2_sata_robot
-  run_name: from_fast_turning900
+  run_name: from_fast_turning900_motorhill_4096
   dist_timeout_s: 300.0
   torch_compile_mode: default
   logger: tensorboard
