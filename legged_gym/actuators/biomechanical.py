@@ -70,8 +70,8 @@ class BiomechanicalActuator(Actuator):
         self.hold = lost
 
     def compute(self, action: torch.Tensor, q: torch.Tensor, qdot: torch.Tensor) -> torch.Tensor:
-        """One substep: the torques reaching the motors, computed from joint velocities `qdot` (positions `q`
-        unused) now or `delay` substeps ago."""
+        """One substep: the torques reaching the motors for joint velocities `qdot` (positions `q` unused): computed
+        `delay` substeps ago, or, with the Hill stage on the motor, the request sent then meeting this `qdot`."""
         cfg, tau_limit, hold = self.cfg, self.tau_limit, self.hold
         drive = action * (cfg.kappa / tau_limit)
         alpha_cur = torch.tanh(drive) if cfg.activation else drive

@@ -36,7 +36,7 @@ class BiomechanicalActuator:
     def reset(self) -> None:
         self.alpha = self.tau = self.zeta = np.zeros(len(self.bound))
 
-    def step(self, action: np.ndarray, q: np.ndarray, qdot: np.ndarray) -> np.ndarray:
+    def step(self, action: np.ndarray, q: np.ndarray, qdot: np.ndarray) -> MotorCommand:
         drive = action * self.kappa / self.tau_limit
         alpha = np.tanh(drive) if self.stages["activation"] else drive
         if self.stages["smoothing"]:
@@ -66,7 +66,7 @@ class PDActuator:
     def reset(self) -> None:
         self.tau = self.zeta = np.zeros(len(self.bound))
 
-    def step(self, action: np.ndarray, q: np.ndarray, qdot: np.ndarray) -> np.ndarray:
+    def step(self, action: np.ndarray, q: np.ndarray, qdot: np.ndarray) -> MotorCommand:
         target = self.q0 + self.scale * action
         self.tau = np.clip(self.kp * (target - q) - self.kd * qdot, -self.bound, self.bound)
         return MotorCommand(self.tau, np.zeros_like(self.tau))
