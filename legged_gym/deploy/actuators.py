@@ -22,6 +22,12 @@ class MotorCommand:
     def torque(self, qdot: np.ndarray, bound: np.ndarray) -> np.ndarray:
         return np.clip(self.tau - self.kd * qdot, -bound, bound)
 
+    def capped(self, tau: np.ndarray) -> "MotorCommand":
+        """This command with its torque lowered to `tau` (the safety layer's soft start) and kd scaled with it, so
+        that a Hill stage on the motor acts on the capped request."""
+        scale = np.divide(np.abs(tau), np.abs(self.tau), out=np.zeros_like(self.kd), where=self.tau != 0)
+        return MotorCommand(tau, self.kd * scale)
+
 
 class BiomechanicalActuator:
     def __init__(self, spec: dict):

@@ -123,7 +123,8 @@ def run(controller: Controller, link: Go2Link, safety: SafetyLayer, command, sec
                     result.velocity_estimates.append(controller.velocity_estimate.copy())
                 policy_ticks += 1
                 motors = controller.motor_command(state.q, state.qdot)
-            link.send(safety.cap(motors.tau, t), motors.kd)
+            motors = motors.capped(safety.cap(motors.tau, t))
+            link.send(motors.tau, motors.kd)
         result.timing.record(now, time.monotonic())
     result.reason, result.at = safety.tripped, safety.tripped_at
     return result

@@ -55,8 +55,7 @@ class SafetyLayer:
         return self.tripped
 
     def cap(self, tau: np.ndarray, t: float) -> np.ndarray:
-        """The torque the motors get during the soft start: the bound scaled by t / soft_start_s. A Hill stage on
-        the motor adds only its damping, which resists motion and so is not capped."""
+        """The torque the motors get during the soft start: the bound scaled by t / soft_start_s."""
         ramp = min(t / self.cfg.soft_start_s, 1.0) if self.cfg.soft_start_s > 0 else 1.0
         return np.clip(tau, -ramp * self.bound, ramp * self.bound)
 

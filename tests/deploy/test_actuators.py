@@ -31,3 +31,10 @@ def test_the_motor_commands_of_a_deploy_actuator_give_the_envs_torques_under_lat
         in_flight.append(robot_side.step(action, np.zeros(12), qdot))
         np.testing.assert_allclose(in_flight.popleft().torque(qdot, bound), applied, atol=1e-4)
         np.testing.assert_allclose(robot_side.tau, env_side.tau[0].double().numpy(), atol=1e-4)
+
+
+def test_a_capped_command_scales_the_hill_damping_with_its_torque():
+    command = MotorCommand(np.array([10.0, -4.0, 0.0]), np.array([0.5, 0.2, 0.0]))
+    capped = command.capped(np.array([5.0, -4.0, 0.0]))
+    np.testing.assert_allclose(capped.kd, [0.25, 0.2, 0.0])
+    assert not command.capped(np.zeros(3)).kd.any()  # a soft start at 0: no torque and no damping
