@@ -98,6 +98,7 @@ class BiomechanicalActuator(Actuator):
     def deploy_spec(self, tau_limit: float) -> dict:
         """What a robot-side implementation needs, for deploy.json (at the deployed torque limit)."""
         cfg = self.cfg
+        on_motor = cfg.hill_on_motor and cfg.hill
         return {"type": "biomechanical",
                 "equations": ["alpha_cur = tanh(a * kappa / tau_limit)",
                               "alpha = gamma * alpha_cur + (1 - gamma) * alpha_prev",
@@ -105,8 +106,8 @@ class BiomechanicalActuator(Actuator):
                               "zeta = (zeta_prev + |tau| * sim_dt) * beta"],
                 "stages": {"activation": cfg.activation, "smoothing": cfg.smoothing, "hill": cfg.hill,
                            "fatigue": cfg.fatigue},
-                "hill_on_motor": cfg.hill_on_motor and cfg.hill,
+                "hill_on_motor": on_motor,
                 "lowcmd": ("tau = tau_limit * alpha, kd = |tau| / qdot_limit: the motor driver applies the Hill "
-                           "stage, tau - kd * qdot" if cfg.hill_on_motor and cfg.hill else "tau, kd = 0"),
+                           "stage, tau - kd * qdot" if on_motor else "tau, kd = 0"),
                 "kappa": cfg.kappa, "gamma": cfg.gamma, "beta": cfg.beta, "tau_limit": tau_limit,
                 "qdot_limit": self.qdot_limit.tolist(), "torque_bound": self.torque_bound.tolist()}

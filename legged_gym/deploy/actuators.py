@@ -49,19 +49,16 @@ class BiomechanicalActuator:
             alpha = self.gamma * alpha + (1 - self.gamma) * self.alpha
         self.alpha = alpha
         request = self.tau_limit * alpha
-        tau = request * (1 - np.sign(alpha) * qdot / self.qdot_limit) if self.stages["hill"] else request
-        self.tau = np.clip(tau, -self.bound, self.bound)
+        kd = np.abs(request) / self.qdot_limit if self.stages["hill"] else np.zeros_like(request)
+        hill = MotorCommand(request, kd)
+        self.tau = hill.torque(qdot, self.bound)
         if self.stages["fatigue"]:
             self.zeta = (self.zeta + np.abs(self.tau) * self.dt) * self.beta
-        if self.hill_on_motor:
-            return MotorCommand(request, np.abs(request) / self.qdot_limit)
-        return MotorCommand(self.tau, np.zeros_like(self.tau))
+        return hill if self.hill_on_motor else MotorCommand(self.tau, np.zeros_like(self.tau))
 
 
 class PDActuator:
     """No fatigue: zeta stays 0."""
-
-    hill_on_motor = False
 
     def __init__(self, spec: dict):
         a = spec["actuator"]

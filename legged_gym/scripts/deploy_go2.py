@@ -84,10 +84,10 @@ def main(argv=None) -> int:
         safety = SafetyLayer(SafetyCfg(stale_s=args.stale_ms / 1e3, joint_margin=args.joint_margin,
                                        max_tilt_deg=args.max_tilt_deg, damping=args.damping), controller.spec)
         lo, hi = controller.trained_latency_ms
+        hill = "; Hill stage on the motors (kd)" if controller.spec["actuator"].get("hill_on_motor") else ""
         print(f"{export_dir}: {controller.spec['task']} at {1 / controller.sim_dt:.0f} Hz on {args.net}, "
               f"command {args.command}{', dry run' if args.dry_run else ''}; trained for {lo:g}-{hi:g} ms of "
-              f"actuation latency{'; Hill stage on the motors (kd)' if controller.actuator.hill_on_motor else ''}",
-              flush=True)
+              f"actuation latency{hill}", flush=True)
         result = run(controller, link, safety, args.command, args.seconds, stop, args.lockstep)
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
