@@ -3,7 +3,7 @@ runner:
   max_iterations: 300
   save_interval: 50
   experiment_name: go2_sata_robot
-  run_name: from_fast_turning900_motorhill_4096
+  run_name: from_robot1200_ent0_4096
   dist_timeout_s: 300.0
   torch_compile_mode: default
   logger: tensorboard
@@ -11,7 +11,7 @@ algorithm:
   num_learning_epochs: 5
   num_mini_batches: 4
   clip_param: 0.2
-  entropy_coef: 0.01
+  entropy_coef: 0.0
   value_loss_coef: 1.0
   use_clipped_value_loss: true
   learning_rate: 0.001
