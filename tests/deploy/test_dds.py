@@ -71,7 +71,7 @@ def within(value: float, reference: float, rel: float) -> bool:
 # Walking is chaotic. go2_sata: rounding the lowstate to float32 moves vx by up to 4 % (deploy_mujoco's lockstep loop
 # with the soft start and float32 sensors perturbed by 1e-7: vx 0.85-0.91, |tau| 6.62-6.69 over 10 runs at 1 m/s), and
 # deploy_go2's soft start, which deploy_mujoco lacks, lowers mean |tau| by 4 % (6.92 -> 6.67). One substep of
-# latency raises it by 22 % (8.45); go2_sata_robot's, trained for latency, by none (6.32 -> 5.70).
+# latency raises it by 22 % (8.45); go2_sata_robot's, trained for latency, by none (5.50 -> 5.02).
 LOCKSTEP_REL = 0.08
 
 
