@@ -11,8 +11,9 @@ The deployable policy is the estimator and the actor as one graph:
 The actuator (the biomechanical model, or the PD law) stays outside the graph
 because it runs at the physics rate on joint states the policy does not see;
 `deploy.json` gives its equations and constants, with the joint order, default
-pose, observation layout and scales, and the control rates. `scene.xml` is the
-Go2 on flat ground with the task's joint limits.
+pose, the trained and the mechanical joint ranges, the joint model, observation
+layout and scales, and the control rates. `scene.xml` is the Go2 on flat ground
+with the joint stops it was trained with.
 """
 
 import copy
@@ -79,6 +80,12 @@ def deploy_spec(env, start_qpos: list[float]) -> dict:
                              "clip it to +-control.action_clip"},
         "joint_names": env.joint_names,
         "joint_limits": env.dof_limits.tolist(),
+        "mechanical_joint_limits": env.mechanical_limits.tolist(),
+        "joint_stops": "mechanical" if cfg.asset.mechanical_stops else "trained",
+        "joint_stops_meaning": "where the joints stopped in training: 'trained', at joint_limits (SATA's ranges as "
+                               "hard stops); 'mechanical', at mechanical_joint_limits (the robot's), joint_limits "
+                               "being the range the policy was taught to keep (soft-limit penalty, termination)",
+        "joint_dynamics": joint_dynamics_entry(env),
         "default_joint_pos": env.default_dof_pos.tolist(),
         "observation": {
             "order": "the entries' scaled values concatenated in this order, then clipped to +-clip",
@@ -107,6 +114,18 @@ def deploy_spec(env, start_qpos: list[float]) -> dict:
                   "keyframe": "start", "qpos": start_qpos},
         "scene": "scene.xml",
     }
+
+
+def joint_dynamics_entry(env) -> dict:
+    """deploy.json's `joint_dynamics`: the joint model the policy was trained with, nominal and randomized."""
+    jd = env.cfg.domain_rand.joint_dynamics
+    damping, friction, armature, strength = env.sim.nominal_joint_dynamics().tolist()
+    entry = {"nominal": {"damping": damping, "friction_loss": friction, "armature": armature,
+                         "motor_strength": strength}, "randomized": jd.randomize}
+    if jd.randomize:
+        entry["ranges"] = {"damping": list(jd.damping_range), "friction_loss": list(jd.friction_range),
+                           "armature": list(jd.armature_range), "motor_strength": list(jd.motor_strength_range)}
+    return entry
 
 
 def start_qpos(model: mujoco.MjModel, joint_names, q_default) -> list[float]:
@@ -138,9 +157,10 @@ def export_policy(actor, env, out_dir: Path) -> Path:
 
 
 def write_deployment(env, out_dir: Path) -> None:
-    """scene.xml (the Go2 on flat ground, the task's joint limits, a `start` keyframe) and deploy.json."""
+    """scene.xml (the Go2 on flat ground, the joint stops it was trained with, a `start` keyframe) and deploy.json."""
     scene = build_spec(env.cfg.asset.file, Terrain(TerrainCfg(mesh_type="plane"), None), env.cfg.sim.dt)
-    set_joint_ranges(scene, env._joint_ranges(env.joint_names))
+    if not env.cfg.asset.mechanical_stops:
+        set_joint_ranges(scene, env._joint_ranges(env.joint_names))
     qpos = start_qpos(scene.compile(), env.joint_names, env.default_dof_pos.numpy())
     scene.add_key(name="start", qpos=qpos)
     (out_dir / "scene.xml").write_text(scene.to_xml())

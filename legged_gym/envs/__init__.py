@@ -1,14 +1,16 @@
 """Registered tasks: go2_sata, the paper's two ablations, go2_sata_turning (not the paper), go2_sata_fast
 (the paper's method with its growth compressed 4x), go2_sata_fast_turning (both changes), go2_sata_robot
-(that recipe trained under a real Go2's actuation latency, its Hill stage on the motors), go2_sata_robot_sent (the
+(that recipe for a real Go2: actuation latency, its Hill stage on the motors, the Go2's joint stops and randomized
+joints), go2_sata_robot_sent (the
 latency with the whole torque on the wire and the torques still in flight in its observation; not the paper) and
 go2_position (the position-based baseline)."""
 
 from dataclasses import dataclass, field
 
 from legged_gym.actuators import BiomechanicalActuatorCfg, LatencyCfg
-from legged_gym.envs.base.legged_robot_config import CommandsCfg, RewardScalesCfg, RewardsCfg
-from legged_gym.envs.base.legged_robot_ppo_config import LeggedRobotPPOCfg
+from legged_gym.envs.base.legged_robot_config import (AssetCfg, CommandsCfg, DomainRandCfg, JointDynamicsCfg,
+                                                      RewardScalesCfg, RewardsCfg)
+from legged_gym.envs.base.legged_robot_ppo_config import AlgorithmCfg, LeggedRobotPPOCfg, RunnerCfg
 from legged_gym.envs.go2.go2_position import Go2Position
 from legged_gym.envs.go2.go2_position_config import Go2PositionCfg
 from legged_gym.envs.go2.go2_sata import Go2Sata, Go2SataSent
@@ -66,11 +68,33 @@ class Go2SataLatencyCfg(Go2SataFastTurningCfg):
     latency: LatencyCfg = field(default_factory=lambda: LatencyCfg(substeps=(0, 5)))
 
 
+# go2_sata_robot's latency curriculum: 0 ms at first, the full 0-25 ms from iteration 500 (24 policy steps each)
+ROBOT_LATENCY_RAMP_STEPS = 500 * 24
+
+
 @dataclass
 class Go2SataRobotCfg(Go2SataLatencyCfg):
-    """The same latency with the Hill stage on the motor drivers (`actuator.hill_on_motor`): the torque request
-    and its damping gain are late, the damping meets the joint velocity of the moment (docs/latency.md)."""
+    """The policy for a real Go2, the whole recipe from random weights (issue 37): go2_sata_fast_turning's
+    growth, reward and commands; 0-25 ms of actuation latency, ramped in over the first 500 iterations; the
+    Hill stage on the motor drivers (`actuator.hill_on_motor`: the torque request and its damping gain are
+    late, the damping meets the joint velocity of the moment, docs/latency.md); the Go2's mechanical joint
+    stops, SATA's ranges kept as the trained range (soft-limit penalty, and an episode ends 0.15 rad / G^2 past
+    them: no such end while the capacity is small, 0.15 rad at full capacity); and randomized joints (damping,
+    friction loss, armature, motor strength)."""
     actuator: BiomechanicalActuatorCfg = field(default_factory=lambda: BiomechanicalActuatorCfg(hill_on_motor=True))
+    latency: LatencyCfg = field(default_factory=lambda: LatencyCfg(substeps=(0, 5),
+                                                                   ramp_steps=ROBOT_LATENCY_RAMP_STEPS))
+    asset: AssetCfg = field(default_factory=lambda: AssetCfg(mechanical_stops=True, termination_margin=0.15,
+                                                             termination_margin_grows=True))
+    domain_rand: DomainRandCfg = field(default_factory=lambda: DomainRandCfg(
+        joint_dynamics=JointDynamicsCfg(randomize=True)))
+
+
+@dataclass
+class Go2SataRobotPPOCfg(LeggedRobotPPOCfg):
+    """The paper's PPO with the entropy bonus fading as the capacity grows (x (1 - G)), 1,500 iterations."""
+    runner: RunnerCfg = field(default_factory=lambda: RunnerCfg(max_iterations=1500))
+    algorithm: AlgorithmCfg = field(default_factory=lambda: AlgorithmCfg(entropy_decay="growth"))
 
 
 task_registry.register("go2_sata", Go2Sata, Go2SataCfg, LeggedRobotPPOCfg)
@@ -79,6 +103,6 @@ task_registry.register("go2_sata_no_growth", Go2Sata, Go2SataNoGrowthCfg, Legged
 task_registry.register("go2_sata_turning", Go2Sata, Go2SataTurningCfg, LeggedRobotPPOCfg)
 task_registry.register("go2_sata_fast", Go2Sata, Go2SataFastCfg, LeggedRobotPPOCfg)
 task_registry.register("go2_sata_fast_turning", Go2Sata, Go2SataFastTurningCfg, LeggedRobotPPOCfg)
-task_registry.register("go2_sata_robot", Go2Sata, Go2SataRobotCfg, LeggedRobotPPOCfg)
+task_registry.register("go2_sata_robot", Go2Sata, Go2SataRobotCfg, Go2SataRobotPPOCfg)
 task_registry.register("go2_sata_robot_sent", Go2SataSent, Go2SataLatencyCfg, LeggedRobotPPOCfg)
 task_registry.register("go2_position", Go2Position, Go2PositionCfg, LeggedRobotPPOCfg)

@@ -8,10 +8,12 @@ from legged_gym.utils.errors import ConfigError
 DEPLOYMENT = ["growth.fixed_G=1.0", "domain_rand.push_robots=false", "domain_rand.action_loss_prob=0",
               "domain_rand.obs_loss_prob=0", "noise.add_noise=false", "latency.substeps=[0,0]",
               "latency.ramp_steps=0"]
-# the robot of the export's scene.xml: Unitree's masses, friction 1, no fatigue, the exact reset pose
+# the robot of the export's scene.xml: Unitree's masses, friction 1, the MJCF's joints, no fatigue, the exact
+# reset pose
 NOMINAL = ["domain_rand.added_mass_range=[0,0]", "domain_rand.com_offset_x=[0,0]", "domain_rand.com_offset_y=[0,0]",
            "domain_rand.com_offset_z=[0,0]", "domain_rand.link_mass_range=[0,0]", "domain_rand.friction_range=[1,1]",
-           "domain_rand.init_fatigue=0", "init_state.joint_scale_range=[1,1]"]
+           "domain_rand.joint_dynamics.randomize=false", "domain_rand.init_fatigue=0",
+           "init_state.joint_scale_range=[1,1]"]
 
 
 def latency_substeps(ms: float, sim_dt: float = SimCfg.dt) -> int:

@@ -97,6 +97,9 @@ def load_exported(source: PolicySource, settings: EnvSettings = EnvSettings(), e
     env_cfg.latency.trained = tuple(policy.spec["control"]["latency"]["trained_substeps"])
     if policy.spec["actuator"]["type"] == "biomechanical":  # where its Hill stage ran when it was exported
         env_cfg.actuator.hill_on_motor = policy.spec["actuator"].get("hill_on_motor", False)
+    # the joints it was trained with (an export from before these entries: SATA's stops, the MJCF's joints)
+    env_cfg.asset.mechanical_stops = policy.spec.get("joint_stops", "trained") == "mechanical"
+    env_cfg.domain_rand.joint_dynamics.randomize = policy.spec.get("joint_dynamics", {}).get("randomized", False)
     deployment_overrides(settings, env_cfg, train_cfg, extra_overrides, trained_latency)
     return task_registry.make_env(task, env_cfg), policy
 

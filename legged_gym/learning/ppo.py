@@ -10,7 +10,8 @@ Mixed precision is used only where the device has native bf16 (see
 precision.py). With it on, the rollout's forward passes run under the same bf16
 autocast as the update (a quarter of the collection's non-physics time in fp32),
 so the stored log-probabilities come from the precision that recomputes them.
-The checkpoint gains the estimator optimizer and the
+With `entropy_decay="growth"` the entropy bonus is scaled by 1 - G before each
+update. The checkpoint gains the estimator optimizer and the
 environment's state (the growth step), so a resumed run continues the same
 G(t) curve. Under torchrun the estimator's gradients are averaged over ranks
 like PPO's, and a stop the ranks agreed on ends training before an update.
@@ -28,15 +29,22 @@ from legged_gym.learning.distributed import TrainingStopped
 from legged_gym.learning.estimator import regress, velocity_error
 from legged_gym.learning.precision import resolve_mixed_precision
 from legged_gym.learning.storage import GatherOnceStorage
+from legged_gym.utils.errors import ConfigError
+
+ENTROPY_DECAYS = ("none", "growth")  # train.algorithm.entropy_decay
 
 
 class EstimatorPPO(PPO):
     def __init__(self, actor, critic, storage, estimator_learning_rate: float = 1e-3,
                  estimator_num_epochs: int = 1, estimator_num_mini_batches: int = 4,
-                 estimator_target_group: str = "estimator_target", **kwargs):
+                 estimator_target_group: str = "estimator_target", entropy_decay: str = "none", **kwargs):
         kwargs["use_mixed_precision"] = resolve_mixed_precision(kwargs.get("use_mixed_precision", False),
                                                                 kwargs.get("device", "cpu"))
         super().__init__(actor, critic, storage, **kwargs)
+        if entropy_decay not in ENTROPY_DECAYS:
+            raise ConfigError(f"train.algorithm.entropy_decay must be one of {ENTROPY_DECAYS}, got '{entropy_decay}'.")
+        self.entropy_decay = entropy_decay
+        self.entropy_coef_start = self.entropy_coef
         for module in chain(actor.modules(), critic.modules()):
             if isinstance(module, torch.nn.ELU):
                 module.inplace = True
@@ -68,9 +76,13 @@ class EstimatorPPO(PPO):
         if self.stop_request is not None and self.stop_request.agreed():
             raise TrainingStopped(self.stop_request.signal)
         self.reduce_seconds = 0.0
+        if self.entropy_decay == "growth" and self.env is not None:
+            self.entropy_coef = self.entropy_coef_start * (1.0 - self.env.G)
         estimator_losses = self._update_estimator()
         losses = super().update()
         losses.update(estimator_losses)
+        if self.entropy_decay != "none":
+            losses["entropy_coef"] = self.entropy_coef  # TensorBoard: Loss/entropy_coef
         return losses
 
     def _batch_groups(self) -> list[str]:

@@ -64,8 +64,13 @@ def set_joint_ranges(spec: mujoco.MjSpec, joint_ranges: dict[str, tuple[float, f
         spec.joint(name).range = list(limits)
 
 
+def joint_ranges_of(spec: mujoco.MjSpec, joint_names: list[str]) -> dict[str, tuple[float, float]]:
+    """The spec's own joint ranges (the MJCF's: the robot's mechanical stops), by joint name."""
+    return {name: tuple(float(x) for x in spec.joint(name).range) for name in joint_names}
+
+
 def compile_spec(spec: mujoco.MjSpec, joint_ranges: dict[str, tuple[float, float]]) -> mujoco.MjModel:
-    """Apply the task's joint ranges and compile."""
+    """Apply the task's joint ranges (none: the MJCF's) and compile."""
     set_joint_ranges(spec, joint_ranges)
     try:
         return spec.compile()
@@ -132,6 +137,7 @@ class BatchSim:
         self.xpos = self.batch.bind("xpos")  # (num_envs, nbody, 3) body frames' positions, world
         self.xfrc_applied = self.batch.bind("xfrc_applied")  # (num_envs, nbody, 6) [force, torque], world frame
         self.qpos_adr = np.array([model.joint(n).qposadr[0] for n in joint_names])
+        self.dof_adr = np.array([model.joint(n).dofadr[0] for n in joint_names])
         # the state is read as qpos[7:] / qvel[6:] in motor order: the free joint first, then the motors' joints
         if not np.array_equal(self.qpos_adr, np.arange(7, 7 + len(joint_names))):
             raise ConfigError("The MJCF must have a free joint first and its motors in kinematic-tree joint order.")
@@ -168,6 +174,22 @@ class BatchSim:
         ground = m.pair_geom1 == m.geom(FLOOR).id  # a ceiling keeps its own friction
         pair_friction[:, ground, 0:2] = friction[:, None, None]
         self.batch.set_const()
+
+    def nominal_joint_dynamics(self) -> np.ndarray:
+        """(4,) the model's damping, friction loss, armature and motor strength (gear) of the first motor joint."""
+        m, dof = self.model, self.dof_adr[0]
+        return np.array([m.dof_damping[dof], m.dof_frictionloss[dof], m.dof_armature[dof], m.actuator_gear[0, 0]])
+
+    def set_joint_dynamics(self, ids: np.ndarray, dynamics: np.ndarray) -> None:
+        """Simulations `ids` get (len(ids), 4) [damping, friction loss, armature, motor strength] on every motor
+        joint. Armature and gear feed mj_setConst, which then runs for those simulations; call before `reset`."""
+        if not len(ids):
+            return
+        rows = np.asarray(ids)[:, None]
+        for column, name in enumerate(("dof_damping", "dof_frictionloss", "dof_armature")):
+            self.batch.expand(name)[rows, self.dof_adr] = dynamics[:, column, None]
+        self.batch.expand("actuator_gear")[rows, np.arange(len(self.dof_adr)), 0] = dynamics[:, 3, None]
+        self.batch.set_const(ids)
 
     def reset(self, ids: np.ndarray, qpos: np.ndarray, qvel: np.ndarray) -> None:
         """Reset simulations `ids` to the given state (and clear their warnings)."""

@@ -21,7 +21,7 @@ from tensordict import TensorDict
 from legged_gym.actuators import make_actuator, ramped_upper
 from legged_gym.envs.base.legged_robot_config import LeggedRobotCfg
 from legged_gym.schedules import Growth
-from legged_gym.sim.batch_sim import BatchSim, build_spec, compile_spec, motor_joints
+from legged_gym.sim.batch_sim import BatchSim, build_spec, compile_spec, joint_ranges_of, motor_joints
 from legged_gym.sim.terrain import Terrain
 from legged_gym.utils.errors import ConfigError
 from legged_gym.utils.math import quat_rotate_inverse, yaw_of
@@ -55,11 +55,17 @@ class LeggedRobot:
         self.terrain = Terrain(cfg.terrain, self.rng)
         spec = build_spec(cfg.asset.file, self.terrain, cfg.sim.dt, cfg.sim.solver_iterations, cfg.sim.ls_iterations)
         self.joint_names = motor_joints(spec)
-        model = compile_spec(spec, self._joint_ranges(self.joint_names))
+        self.mechanical_limits = torch.tensor(list(joint_ranges_of(spec, self.joint_names).values()))
+        trained = self._joint_ranges(self.joint_names)
+        model = compile_spec(spec, {} if cfg.asset.mechanical_stops else trained)
         self.sim = BatchSim(model, self.num_envs, cfg.sim.threads, self.joint_names)
         self.num_actions = len(self.joint_names)
         self.growth = Growth(cfg.growth, cfg.sim.dt)
         self._randomize_dynamics()
+        # the trained range: where the soft limits lie and beyond which an episode ends (the hard stops too,
+        # unless asset.mechanical_stops)
+        self.dof_limits = torch.tensor([trained[name] for name in self.joint_names])
+        self.joint_dynamics = torch.from_numpy(np.tile(self.sim.nominal_joint_dynamics(), (self.num_envs, 1))).float()
         self._init_buffers(model)
         self.latency_range = self._latency_range(cfg.latency.substeps)
         if cfg.latency.ramp_steps < 0:
@@ -94,9 +100,7 @@ class LeggedRobot:
     # ----- set-up ---------------------------------------------------------------------------
     def _init_buffers(self, model: mujoco.MjModel) -> None:
         n, cfg = self.num_envs, self.cfg
-        lo, hi = (torch.from_numpy(model.jnt_range[[model.joint(j).id for j in self.joint_names]]).float()
-                  .unbind(1))
-        self.dof_limits = torch.stack([lo, hi], 1)
+        lo, hi = self.dof_limits.unbind(1)
         mid, half = (lo + hi) / 2, (hi - lo) / 2 * cfg.asset.soft_limit_fraction
         self.soft_dof_limits = torch.stack([mid - half, mid + half], 1)
         self.default_dof_pos = self._default_joint_pos(self.joint_names)
@@ -147,6 +151,20 @@ class LeggedRobot:
         link_dm = r.uniform(*dr.link_mass_range, (n, len(links)))
         self.friction = r.uniform(*dr.friction_range, n)
         self.sim.randomize(self.cfg.asset.base_body, self.added_mass, offset, links, link_dm, self.friction)
+
+    def _draw_joint_dynamics(self, env_ids: torch.Tensor) -> None:
+        """New joints for robots `env_ids` (`domain_rand.joint_dynamics`): between the MJCF's and U(range), by G."""
+        jd = self.cfg.domain_rand.joint_dynamics
+        if not jd.randomize or len(env_ids) == 0:
+            return
+        ranges = torch.tensor([jd.damping_range, jd.friction_range, jd.armature_range, jd.motor_strength_range])
+        if (ranges[:, 0] > ranges[:, 1]).any() or (ranges[:3, 0] < 0).any():
+            raise ConfigError(f"domain_rand.joint_dynamics ranges must be [low, high] with low <= high and "
+                              f"damping, friction and armature >= 0; got {ranges.tolist()}.")
+        drawn = ranges[:, 0] + torch.rand(len(env_ids), 4, generator=self.gen) * (ranges[:, 1] - ranges[:, 0])
+        nominal = torch.from_numpy(self.sim.nominal_joint_dynamics()).float()
+        self.joint_dynamics[env_ids] = nominal + (drawn - nominal) * self.G
+        self.sim.set_joint_dynamics(env_ids.numpy(), self.joint_dynamics[env_ids].double().numpy())
 
     @staticmethod
     def _latency_range(substeps) -> tuple[int, int]:
@@ -262,7 +280,15 @@ class LeggedRobot:
                 "Sim/diverged_total": float(self.diverged_count),
                 "Metrics/base_height": self.base_height.mean().item(),
                 "Metrics/standing_fraction": (self.base_height > 0.2).float().mean().item(),
-                "Latency/max_substeps": float(self.latency_upper)}
+                "Latency/max_substeps": float(self.latency_upper), **self._range_log()}
+
+    def _range_log(self) -> dict:
+        """With mechanical stops: how far past the trained range the joints are, the robots' largest [rad]."""
+        if not self.cfg.asset.mechanical_stops:
+            return {}
+        lo, hi = self.dof_limits.unbind(1)
+        past = ((lo - self.dof_pos).clamp(min=0) + (self.dof_pos - hi).clamp(min=0)).amax(1)
+        return {"Metrics/past_trained_range_rad": past.mean().item(), "Metrics/past_trained_range_max_rad": past.max().item()}
 
     def _update_commands_and_pushes(self) -> None:
         every = max(int(round(self.cfg.commands.resampling_time_s * self.growth.f_policy)), 1)
@@ -310,6 +336,8 @@ class LeggedRobot:
 
     def check_termination(self) -> None:
         margin = self.cfg.asset.termination_margin
+        if self.cfg.asset.termination_margin_grows:
+            margin /= max(self.G, 1e-3) ** 2
         flipped = self.projected_gravity[:, 2] > 0
         outside = ((self.dof_pos < self.dof_limits[:, 0] - margin) | (self.dof_pos > self.dof_limits[:, 1] + margin)).any(1)
         substeps = round(self.step_dt / self.cfg.sim.dt)
@@ -353,6 +381,7 @@ class LeggedRobot:
         scale = ip.joint_scale_range[0] + torch.rand(n, self.num_actions, generator=self.gen) * (
             ip.joint_scale_range[1] - ip.joint_scale_range[0])
         qpos[:, 7:] = (torch.where(standing, self.stand_dof_pos, self.default_dof_pos) * scale).numpy()
+        self._draw_joint_dynamics(env_ids)
         self.sim.reset(ids, qpos, np.zeros((n, self.sim.model.nv)))
         zeta0 = torch.rand(n, self.num_actions, generator=self.gen) * self.cfg.domain_rand.init_fatigue * self.G
         self.actuator.reset(env_ids, zeta0)

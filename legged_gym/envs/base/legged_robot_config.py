@@ -48,7 +48,15 @@ class AssetCfg:
     # 25-30 rad/s overshoots its stop by up to 0.3 rad for up to 7 substeps, measured), where Isaac Gym's
     # limits barely yield; counting the overshoot ended 73-90% of episodes. 0: terminate at once.
     termination_hold_s: float = 0.05
+    # True: the margin is termination_margin / G^2 (9 rad at G = 0.13, 0.6 rad at G = 0.5), the margin itself at
+    # full capacity. With mechanical stops, the first policies' random torques swing joints through and past
+    # the trained range: even 1.2 rad past it ended 98 % of episodes within 0.6 s (measured, 256 robots)
+    termination_margin_grows: bool = False
     soft_limit_fraction: float = 0.9  # soft limits: this share of the range about its middle
+    # False (the paper): the ranges above are the joints' hard stops. True: the joints stop where the MJCF's
+    # do (the Go2's mechanical ranges) and the ranges above are the trained range, which only the soft-limit
+    # penalty and the termination enforce, so that a joint past them is something the policy has met
+    mechanical_stops: bool = False
 
 
 @dataclass
@@ -77,6 +85,22 @@ class CommandsCfg:
 
 
 @dataclass
+class JointDynamicsCfg:
+    """Each robot's joint model, drawn at its every reset, alike on its 12 joints: viscous damping, dry friction
+    (MuJoCo's frictionloss), rotor armature, and the motors' strength (the torque a joint gets per commanded
+    N m, as the actuator's gear). The ranges cover the Go2 models in use: this project's MJCF (damping 0.01,
+    armature 0.01, no friction), Unitree's unitree_mujoco and MuJoCo Menagerie (damping 0.1, armature 0.01,
+    frictionloss 0.2) and models with damping about 2 N m s/rad; strength is legged_gym's motor-strength
+    spread. A draw lies between the MJCF's value and U(range) in proportion G, so the range grows with
+    capacity as pushes do; at full capacity (evaluation) it is U(range)."""
+    randomize: bool = False  # False (the paper): every robot has the MJCF's joints
+    damping_range: tuple[float, float] = (0.01, 2.5)  # [N m s/rad]
+    friction_range: tuple[float, float] = (0.0, 0.3)  # [N m]
+    armature_range: tuple[float, float] = (0.005, 0.02)  # [kg m^2]
+    motor_strength_range: tuple[float, float] = (0.9, 1.1)
+
+
+@dataclass
 class DomainRandCfg:
     added_mass_range: tuple[float, float] = (-1.0, 5.0)  # [kg] point mass on the base
     com_offset_x: tuple[float, float] = (-0.2, 0.2)  # [m] where that mass sits
@@ -91,6 +115,7 @@ class DomainRandCfg:
     init_fatigue: float = 0.2  # initial zeta ~ U(0, init_fatigue x G)
     action_loss_prob: float = 0.1  # the activation keeps its previous value
     obs_loss_prob: float = 0.1  # the observation keeps its previous value
+    joint_dynamics: JointDynamicsCfg = field(default_factory=JointDynamicsCfg)
 
 
 @dataclass

@@ -38,6 +38,10 @@ class AlgorithmCfg:
     num_mini_batches: int = 4
     clip_param: float = 0.2
     entropy_coef: float = 0.01
+    # "none" (the paper): the bonus is entropy_coef throughout. "growth": entropy_coef x (1 - G), fading as the
+    # capacity grows. SATA's tanh makes action noise past saturation free, so a constant bonus keeps inflating
+    # the std (1.0 to 4.65 over 1,200 iterations) while rough ground gets worse (docs/training.md)
+    entropy_decay: str = "none"
     value_loss_coef: float = 1.0
     use_clipped_value_loss: bool = True
     learning_rate: float = 1e-3

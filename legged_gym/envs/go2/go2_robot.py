@@ -8,8 +8,8 @@ deploy.json. Every Go2 policy deploys on the same sensors: an 11-frame history
 of `HISTORY_FRAME` ([q - q_default, qdot, acc, w, g], noisy and scaled as the
 policy sees them) feeds the velocity estimator, and the critic sees the clean
 observation plus the base height above the terrain, the friction and the
-added base mass. `v` comes first in every layout: the estimator replaces it at
-deployment.
+added base mass (and, where they are randomized, each robot's joints). `v`
+comes first in every layout: the estimator replaces it at deployment.
 """
 
 import torch
@@ -36,6 +36,9 @@ class Go2Robot(LeggedRobot):
         super()._init_buffers(model)
         self.privileged = (torch.from_numpy(self.friction).float()[:, None],
                            torch.from_numpy(self.added_mass).float()[:, None])
+        jd = self.cfg.domain_rand.joint_dynamics
+        ranges = torch.tensor([jd.damping_range, jd.friction_range, jd.armature_range, jd.motor_strength_range])
+        self.joint_dynamics_ranges = ranges if jd.randomize else None
         self.history = torch.zeros(self.num_envs, self.cfg.estimator.history_length,
                                    sum(self.observation_size(n) for n in HISTORY_FRAME))
         self.fresh = torch.ones(self.num_envs, dtype=torch.bool)
@@ -84,13 +87,20 @@ class Go2Robot(LeggedRobot):
         self._push_history(torch.cat([noisy[:, at[t]] if t in at else TERMS[t].env_source(self) * scale(t)
                                       for t in HISTORY_FRAME], 1))
         self.fresh[:] = False
-        critic = torch.cat([clean.clamp(-clip, clip), self.base_height[:, None], *self.privileged], 1)
+        critic = torch.cat([clean.clamp(-clip, clip), self.base_height[:, None], *self._privileged()], 1)
         self.obs_dict = TensorDict({
             "policy": self.policy_obs,
             "critic": critic,
             "estimator_history": self.history.flatten(1),
             "estimator_target": self.base_lin_vel.clone(),
         }, batch_size=[self.num_envs])
+
+    def _privileged(self):
+        """What only the critic sees: friction, added mass and, when randomized, the joints (0-1 across ranges)."""
+        if self.joint_dynamics_ranges is None:
+            return self.privileged
+        lo, hi = self.joint_dynamics_ranges.unbind(1)
+        return (*self.privileged, (self.joint_dynamics - lo) / (hi - lo).clamp(min=1e-9))
 
     def _push_history(self, frame):
         """Append a [q, qdot, acc, w, g] frame to the estimator history; fresh envs fill it with the frame."""
