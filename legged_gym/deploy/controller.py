@@ -44,11 +44,13 @@ class Controller:
         self.action = np.zeros(len(self.spec["joint_names"]))
         self.sent = np.zeros((self.sent_frames, len(self.action)))  # the last substeps' sent torques, newest first
         self.velocity_estimate = np.zeros(3)
+        self.last_obs = None  # the observation of the last `act`, for the run log
 
     def act(self, state: RobotState, cmd) -> np.ndarray:
         """The policy's action for this reading; it is held for `substeps` physics substeps."""
         own = ActuatorState(self.actuator.tau, self.actuator.zeta, self.action, self.sent.reshape(-1))
         obs, history = self.observation(state, own, cmd)
+        self.last_obs = obs
         with torch.no_grad():
             hist_t = torch.tensor(history[None], dtype=torch.float32)
             action = self.graph(torch.tensor(obs[None], dtype=torch.float32), hist_t)[0].numpy()

@@ -1,5 +1,9 @@
-"""A stand-in Go2 for rehearsing deploy_go2.py: the export's scene in MuJoCo behind `rt/lowstate` and
-`rt/lowcmd`, on the loopback interface only, the way Unitree's MuJoCo bridge stands in for the robot.
+"""A stand-in Go2 for rehearsing deploy_go2.py: the Go2 in MuJoCo behind `rt/lowstate` and `rt/lowcmd`, on the
+loopback interface only, the way Unitree's MuJoCo bridge stands in for the robot.
+
+Its world (`sim2sim.load_world`) is by default the robot as it is built: the mechanical joint ranges, Unitree's
+joint damping and friction loss, Unitree's feet; "training" is the export's own scene, the world the policy was
+trained in (deploy_mujoco's; the lockstep rehearsal's tests compare the two runs step for step there).
 
 Physics runs at the scene's timestep, from the robot lying flat
 (hips +-0.1, thighs 1.45, calves -2.5 rad: SATA's start, and how README asks an
@@ -8,8 +12,11 @@ held in that pose until the first `lowcmd`, as a training episode starts from
 it, so that every rehearsal starts alike however long deploy_go2 takes to come
 up (limp, the pose sinks 0.07 m and its joints move up to 0.7 rad over about
 4 s); `settle_s` first lets it lie limp for that long, as a robot laid down and left.
-`rt/lowstate` carries the IMU orientation, gyroscope and accelerometer, and per
-motor q, dq and the torque applied; a physics step applies a `lowcmd` per motor,
+`rt/lowstate` carries the IMU orientation, gyroscope and accelerometer, per
+motor q, dq and the torque applied, each foot's contact force [N] (`foot_force`,
+FR, FL, RR, RL) and the wireless remote's 40 bytes: a scripted remote
+(`remote_script`, remote.py's format, on the clock that `fault_at` uses) or the
+keyboard (`keyboard`, a `remote.Keyboard`); a physics step applies a `lowcmd` per motor,
 tau + kp (q_cmd - q) + kd (dq_cmd - dq), clipped to the motor's range; a
 `lowcmd` with a wrong CRC is dropped, as the robot drops it.
 
@@ -36,8 +43,9 @@ import numpy as np
 
 from legged_gym.deploy.spec import load_spec
 from legged_gym.deploy.observation import body_frame, projected_gravity
-from legged_gym.deploy.sim2sim import read_sensors
-from legged_gym.deploy.unitree import lowcmd_crc, sdk_motor_index
+from legged_gym.deploy.remote import Keyboard, parse_script, scripted_bytes
+from legged_gym.deploy.sim2sim import load_world, read_sensors
+from legged_gym.deploy.unitree import SDK_LEGS, lowcmd_crc, sdk_motor_index
 from legged_gym.deploy.export import start_qpos
 from legged_gym.metrics.falls import FallDetector
 from legged_gym.metrics.summary import Summary
@@ -58,11 +66,13 @@ def is_damping(cmd) -> bool:
 
 class DDSStandIn:
     def __init__(self, sdk, export_dir: Path, command, domain: int = 0, fault=None, fault_at: float = 2.0,
-                 lying: bool = True, settle_s: float = 0.0, lockstep: bool = False):
+                 lying: bool = True, settle_s: float = 0.0, lockstep: bool = False, world: str = "robot",
+                 remote_script: str = "", keyboard: Optional[Keyboard] = None):
         self.sdk, self.fault, self.fault_at, self.lockstep = sdk, fault, fault_at, lockstep
+        self.remote_script, self.keyboard = parse_script(remote_script), keyboard
         spec = load_spec(export_dir)
         names = spec["joint_names"]
-        self.model = mujoco.MjModel.from_xml_path(str(Path(export_dir) / spec["scene"]))
+        self.model = load_world(export_dir, spec, world)
         self.data = mujoco.MjData(self.model)
         self.dt, self.steps = self.model.opt.timestep, 0  # physics steps since the first lowcmd
         self._place_robot(spec, lying, settle_s)
@@ -72,7 +82,9 @@ class DDSStandIn:
         actuator_of = {int(self.model.actuator_trnid[a, 0]): a for a in range(self.model.nu)}
         self.actuators = np.array([actuator_of[self.model.joint(n).id] for n in names])
         self.ctrl_range = self.model.actuator_ctrlrange[self.actuators]
+        self.feet = [self.model.body(f"{leg}_foot").id for leg in SDK_LEGS]
         self.tilted = False
+        self.torque_mode_height = float("nan")  # [m] the base's, at the last step in torque mode
         self.command = np.asarray(command, dtype=np.float64)
         self.tau = np.zeros(len(names))
         self.lock = threading.Lock()
@@ -152,6 +164,24 @@ class DDSStandIn:
         for j, i in enumerate(self.motors):
             s = msg.motor_state[i]
             s.q, s.dq, s.tau_est = float(state.q[j]), float(state.qdot[j]), float(self.tau[j])
+        msg.foot_force = [int(round(f)) for f in self._foot_forces()]
+        msg.wireless_remote = list(self._remote_bytes())
+
+    def _foot_forces(self) -> np.ndarray:
+        """Each foot's contact force [N] along the contact normals, in the SDK's leg order."""
+        forces, wrench = np.zeros(len(self.feet)), np.zeros(6)
+        for i in range(self.data.ncon):
+            contact = self.data.contact[i]
+            for k, foot in enumerate(self.feet):
+                if foot in (self.model.geom_bodyid[contact.geom1], self.model.geom_bodyid[contact.geom2]):
+                    mujoco.mj_contactForce(self.model, self.data, i, wrench)
+                    forces[k] += abs(wrench[0])
+        return forces
+
+    def _remote_bytes(self) -> bytes:
+        if self.keyboard is not None:
+            return self.keyboard.remote_bytes(time.monotonic())
+        return scripted_bytes(self.remote_script, self._since_first_cmd() or 0.0)
 
     def _since_first_cmd(self) -> Optional[float]:
         """[s] since the first lowcmd, simulated in lockstep, on the wall clock in real time; None before it."""
@@ -229,6 +259,7 @@ class DDSStandIn:
 
     def _record(self, summary: Summary, falls: FallDetector, tau: np.ndarray) -> None:
         d = self.data
+        self.torque_mode_height = float(d.qpos[2])
         v = body_frame(d.qpos[3:7], d.qvel[0:3])
         falls.update(np.array([d.qpos[2]]), np.array([projected_gravity(d.qpos[3:7])[2] > 0]), self.dt)
         summary.add(self.command[None], np.array([[v[0], v[1], d.qvel[5]]]), tau[None], np.zeros((1, 12)), [0.0])

@@ -101,6 +101,7 @@ def deploy_spec(env, start_qpos: list[float]) -> dict:
             "clip": "none: the observation's clip does not apply to history frames",
             "frame": env.observation_entries(HISTORY_FRAME),
         },
+        "commands": commands_entry(cfg.commands),
         "actuator": env.actuator.deploy_spec(cfg.growth.tau_end),
         "control": {
             "sim_dt": cfg.sim.dt,
@@ -114,6 +115,14 @@ def deploy_spec(env, start_qpos: list[float]) -> dict:
                   "keyframe": "start", "qpos": start_qpos},
         "scene": "scene.xml",
     }
+
+
+def commands_entry(commands) -> dict:
+    """deploy.json's `commands`: the ranges of the command the policy was trained to follow (at full capacity)."""
+    return {"lin_vel_x": list(commands.lin_vel_x), "lin_vel_y": list(commands.lin_vel_y),
+            "ang_vel_yaw": list(commands.ang_vel_yaw),
+            "meaning": "[m/s] forward and left, [rad/s] counter-clockwise, in the base frame: the ranges training "
+                       "sampled from; a remote's full stick deflection maps to their ends"}
 
 
 def joint_dynamics_entry(env) -> dict:

@@ -67,6 +67,15 @@ class Rehearsal:
         return [float(x) for x in re.findall(r"-?\d+\.\d+", line)]
 
     @property
+    def height(self) -> float:
+        """[m] the base's at the end of torque mode."""
+        return float(re.search(r"base height at the end of torque mode: ([\d.na]+) m", self.sim_out).group(1))
+
+    @property
+    def log_path(self) -> Path:
+        return Path(re.search(r"run log: (.+) \(\d+ ticks\)", self.deploy_out).group(1))
+
+    @property
     def falls(self) -> int:
         return int(re.search(r"falls: (\d+) of", self.sim_out).group(1))
 
@@ -79,19 +88,22 @@ def own_domain() -> int:
 
 
 def rehearse(export_dir: Path, command, seconds: float, fault=None, fault_at: float = 2.0, domain=None,
-             deploy_args=(), lockstep: bool = False) -> Rehearsal:
-    """`domain`: by default this process's own (`own_domain`)."""
+             deploy_args=(), lockstep: bool = False, world: str = "robot", remote: str = "") -> Rehearsal:
+    """`command` None: deploy_go2 steered by the stand-in's scripted `remote` (remote.py's format); otherwise a
+    scripted run at `command`. `world`: the stand-in's (sim2sim.WORLDS). `domain`: by default this process's own
+    (`own_domain`)."""
     domain = own_domain() if domain is None else domain
-    cmd = ",".join(str(c) for c in command)
+    cmd = ",".join(str(c) for c in (command if command is not None else [0.0, 0.0, 0.0]))
     pacing = ["--lockstep"] if lockstep else []
     sim_args = ["--policy", str(export_dir), "--domain", str(domain), "--seconds", str(seconds + 120), "--command", cmd,
-                *pacing]
+                "--world", world, "--remote", remote, *pacing]
     if fault:
         sim_args += ["--fault", fault, "--fault_at", str(fault_at)]
+    steer = ["--command", cmd] if command is not None else []
     sim, first = start_stand_in(sim_args)
     try:
         deploy = subprocess.run([sys.executable, str(SCRIPTS / "deploy_go2.py"), "--policy", str(export_dir),
-                                 "--net", "lo", "--domain", str(domain), "--seconds", str(seconds), "--command", cmd,
+                                 "--net", "lo", "--domain", str(domain), "--seconds", str(seconds), *steer,
                                  *pacing, *deploy_args], capture_output=True, text=True, timeout=seconds + 60,
                                 preexec_fn=own_core("deploy"))
         sim.send_signal(signal.SIGINT)  # Ctrl-C ends the stand-in once deploy_go2 has exited
@@ -104,17 +116,19 @@ def rehearse(export_dir: Path, command, seconds: float, fault=None, fault_at: fl
 TRACKING_COMMANDS = ([0.5, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0])
 
 
-def tracking_rows(export_dir: Path, seconds: float, commands=TRACKING_COMMANDS, lockstep: bool = False) -> list[str]:
-    """One markdown row per command: the rehearsal (real time, or `lockstep`), and deploy_mujoco in lockstep and
-    with one substep of latency; the tracked component (vx, or yaw for a turn) and mean |tau|."""
+def tracking_rows(export_dir: Path, seconds: float, commands=TRACKING_COMMANDS, lockstep: bool = False,
+                  world: str = "robot") -> list[str]:
+    """One markdown row per command: the rehearsal (real time, or `lockstep`) in the stand-in's `world`, and
+    deploy_mujoco in lockstep and with one substep of latency in the same world; the tracked component (vx, or yaw
+    for a turn) and mean |tau|."""
     rows = []
     for command in commands:
         axis = 2 if command[2] else 0
-        run = rehearse(export_dir, command, seconds, lockstep=lockstep)
+        run = rehearse(export_dir, command, seconds, lockstep=lockstep, world=world)
         trip = next((ln.split(": ", 1)[1] for ln in run.deploy_out.splitlines() if ln.startswith("safety:")), "?")
         cells = [f"{run.figure('achieved')[axis]:.3f}", f"{run.figure('torque |tau|')[0]:.2f}"]
         for latency in (0, 1):
-            f = rollout(export_dir, command, seconds, latency_substeps=latency).figures()
+            f = rollout(export_dir, command, seconds, latency_substeps=latency, world=world).figures()
             cells += [f"{f['vel'][axis]:.3f}", f"{f['tau_mean']:.2f}"]
         rows.append(f"| {Path(export_dir).name} | {command} | " + " | ".join(cells) + f" | {run.falls} | {trip} |")
     return rows

@@ -1,11 +1,14 @@
 """deploy_go2's control loop: the exported policy on a Go2, one tick per physics substep (sim_dt), through the
 safety layer.
 
-Each tick reads a `lowstate`, lets the safety layer check it, runs the
-policy every `substeps` ticks and the actuator every tick, and sends the capped
-torques. A policy trained from a standing start (go2_position) first stands the
-robot up from whatever pose it finds over `STAND_UP_S`, with a PD law stiffer than
-its own (Kp 20 lifts the lying robot only to 0.20 m; Kp 60 to 0.30 m).
+Each tick reads a `lowstate` (with the remote's bytes), lets the safety layer check it, runs the
+policy every `substeps` ticks and the actuator every tick, sends the capped
+torques and writes the tick to the run log. The motors stay in damping mode until
+the policy starts: at once with a fixed `--command`, on the remote's start
+combination otherwise (`remote.py`: the key map, sticks to command). A policy
+trained from a standing start (go2_position) first stands the robot up from
+whatever pose it finds over `STAND_UP_S`, with a PD law stiffer than its own (Kp 20
+lifts the lying robot only to 0.20 m; Kp 60 to 0.30 m).
 
 The ticks are paced (`Pacer`) in real time, as on the robot: every sim_dt by the
 wall clock, on the newest lowstate. Or in lockstep, against go2_dds_sim.py
@@ -24,6 +27,8 @@ import numpy as np
 
 from legged_gym.deploy.actuators import MotorCommand
 from legged_gym.deploy.controller import Controller
+from legged_gym.deploy.remote import KEY_MAP, RemoteReading, StickCommand, command_ranges, decode
+from legged_gym.deploy.run_log import RunLogWriter
 from legged_gym.deploy.safety import LoopTiming, SafetyLayer
 from legged_gym.deploy.unitree import Go2Link, Reading, state_from_lowstate
 
@@ -44,15 +49,21 @@ class LoopResult:
     at: Optional[float] = None  # [s] since the start
     velocity_estimates: list = field(default_factory=list)  # the estimator's base velocity each policy step
     lockstep: bool = False
+    warnings: list = field(default_factory=list)  # (t, text): the trained range, the remote
+    policy_from: Optional[float] = None  # [s] when the policy started (None: it never did)
 
     def report(self) -> str:
         pacing = "; lockstep: each tick waited for the next lowstate" if self.lockstep else ""
         lines = [self.timing.summary() + pacing]
+        if self.policy_from is None:
+            lines.append("policy: never started (the remote's start combination, "
+                         f"{'+'.join(KEY_MAP['start'])}, did not come)")
         if self.reason:
             lines.append(f"safety: damping mode at {self.at:.2f} s: {self.reason}")
         else:
             lines.append(f"safety: no trigger; torque mode until the {DAMPING_BEFORE_EXIT_S:.0f} s of damping that ends "
                          "every run")
+        lines += [f"warning at {t:.2f} s: {text}" for t, text in self.warnings]
         if self.velocity_estimates:
             v = np.mean(self.velocity_estimates[len(self.velocity_estimates) // 2:], axis=0)
             lines.append(f"estimated base velocity, second half: vx {v[0]:.3f} vy {v[1]:.3f} m/s")
@@ -63,6 +74,19 @@ def stand_up_torques(q_default: np.ndarray, q_start: np.ndarray, state, t: float
     """PD torques toward a target that moves from q_start to the default pose over STAND_UP_S."""
     target = q_start + (q_default - q_start) * min(t / STAND_UP_S, 1.0)
     return STAND_KP * (target - state.q) - STAND_KD * state.qdot
+
+
+class CommandSource:
+    """Where the command comes from: the remote's sticks (`fixed` None: the policy waits for the start combination)
+    or a fixed `--command` (scripted: the policy starts at once). The remote's damping and end combinations work
+    in both."""
+
+    def __init__(self, spec: dict, dt: float, fixed=None):
+        self.fixed = None if fixed is None else np.asarray(fixed, dtype=np.float64)
+        self.sticks = None if fixed is not None else StickCommand(command_ranges(spec), dt)
+
+    def command(self, remote: RemoteReading) -> np.ndarray:
+        return self.fixed.copy() if self.fixed is not None else self.sticks.update(remote).copy()
 
 
 class Pacer:
@@ -90,41 +114,115 @@ class Pacer:
         return now, now - self.t0, reading, now - reading.received
 
 
-def run(controller: Controller, link: Go2Link, safety: SafetyLayer, command, seconds: float,
-        stop: threading.Event, lockstep: bool = False) -> LoopResult:
-    """Torque mode for `seconds` unless the safety layer latches damping mode; the run ends (time up, or
-    Ctrl-C via `stop`) with DAMPING_BEFORE_EXIT_S of damping mode, so that the motors never keep a last torque.
-    `lockstep`: paced by the stand-in's lowstate instead of the wall clock (`Pacer`)."""
-    dt = controller.sim_dt
-    result = LoopResult(LoopTiming(dt), lockstep=lockstep)
-    reading = link.wait_for_state(2.0)
-    q_start = state_from_lowstate(reading.msg, link.motors).q
-    stands_up = controller.spec["start"]["pose"] == "standing" and controller.spec["actuator"]["type"] == "pd"
-    policy_from = STAND_UP_S if stands_up else 0.0
-    zeros, q_default = np.zeros(len(q_start)), np.asarray(controller.spec["default_joint_pos"])
-    pacer, policy_ticks, ending = Pacer(link, dt, lockstep), 0, None
+class Loop:
+    """One run's state: the mode (waiting, policy, damping, ending), the policy's start, what was logged."""
+
+    def __init__(self, controller: Controller, link: Go2Link, safety: SafetyLayer, source: CommandSource,
+                 log: Optional[RunLogWriter], lockstep: bool):
+        self.controller, self.link, self.safety, self.source, self.log = controller, link, safety, source, log
+        self.result = LoopResult(LoopTiming(controller.sim_dt), lockstep=lockstep)
+        spec = controller.spec
+        self.stands_up = spec["start"]["pose"] == "standing" and spec["actuator"]["type"] == "pd"
+        self.q_default = np.asarray(spec["default_joint_pos"])
+        self.mode, self.ending, self.policy_ticks, self.q_start = "waiting", None, 0, None
+        self.remote_warnings: set = set()  # the kinds of remote warning already given
+        self.safety_warnings_seen = 0
+
+    def note(self, t: float, kind: str, text: str) -> None:
+        if self.log is not None:
+            self.log.event(t, kind, text)
+
+    def take_safety_warnings(self) -> None:
+        """The safety layer's new warnings (a joint past its trained range) into the result and the log."""
+        for warned_at, text in self.safety.warnings[self.safety_warnings_seen:]:
+            self.result.warnings.append((warned_at, text))
+            self.note(warned_at, "warning", text)
+        self.safety_warnings_seen = len(self.safety.warnings)
+
+    def start_policy(self, state, t: float) -> None:
+        self.controller.reset()
+        self.mode, self.result.policy_from, self.q_start, self.policy_ticks = "policy", t, state.q.copy(), 0
+        self.note(t, "mode", "policy started")
+
+    def read_remote(self, reading, t: float) -> RemoteReading:
+        remote = decode(reading.msg.wireless_remote)
+        if remote.warning and remote.warning.split(";")[0] not in self.remote_warnings:
+            self.remote_warnings.add(remote.warning.split(";")[0])
+            self.result.warnings.append((t, remote.warning))
+            self.note(t, "warning", remote.warning)
+        if remote.pressed("damping"):
+            self.safety.trip(f"remote: damping ({'+'.join(KEY_MAP['damping'])})", t)
+        return remote
+
+    def motor_command(self, state, t: float, command: np.ndarray) -> tuple[MotorCommand, bool]:
+        """The policy's (or the stand-up's) motor command at t, soft-start capped; and whether the policy acted."""
+        since = t - self.result.policy_from
+        acted = False
+        if self.stands_up and since < STAND_UP_S:
+            motors = MotorCommand(stand_up_torques(self.q_default, self.q_start, state, since), np.zeros(len(state.q)))
+        else:
+            if self.policy_ticks % self.controller.substeps == 0:
+                self.controller.act(state, command)
+                self.result.velocity_estimates.append(self.controller.velocity_estimate.copy())
+                acted = True
+            self.policy_ticks += 1
+            motors = self.controller.motor_command(state.q, state.qdot)
+        return motors.capped(self.safety.cap(motors.tau, since)), acted
+
+    def record(self, t: float, reading, state, remote, command, motors: MotorCommand, acted: bool, age: float,
+               start: float) -> None:
+        msg = reading.msg
+        motors_idx = self.link.motors
+        self.log.tick(t, {
+            "tick": int(msg.tick), "mode": self.mode, "q": state.q, "dq": state.qdot,
+            "tau_est": np.array([msg.motor_state[i].tau_est for i in motors_idx]),
+            "quat": state.quat, "gyro": state.gyro, "acc": state.acc,
+            "foot_force": np.array(msg.foot_force, dtype=np.float64),
+            "remote": {"buttons": sorted(remote.buttons), **remote.sticks}, "command": command,
+            "obs": self.controller.last_obs if acted else None,
+            "action": self.controller.action if acted else None,
+            "velocity_estimate": self.controller.velocity_estimate if acted else None,
+            "tau": motors.tau, "kd": motors.kd, "age_ms": age * 1e3,
+            "compute_ms": (time.monotonic() - start) * 1e3})
+
+
+def run(controller: Controller, link: Go2Link, safety: SafetyLayer, source: CommandSource, seconds: float,
+        stop: threading.Event, lockstep: bool = False, log: Optional[RunLogWriter] = None) -> LoopResult:
+    """Torque mode for `seconds` unless the safety layer latches damping mode; the run ends (time up, Ctrl-C via
+    `stop`, or the remote's end combination) with DAMPING_BEFORE_EXIT_S of damping mode, so that the motors never
+    keep a last torque. Before the policy starts (the remote's start combination; at once with a fixed command)
+    the motors are in damping mode. `lockstep`: paced by the stand-in's lowstate instead of the wall clock
+    (`Pacer`). `log`: every tick and event written to it."""
+    loop = Loop(controller, link, safety, source, log, lockstep)
+    link.wait_for_state(2.0)
+    pacer, zeros = Pacer(link, controller.sim_dt, lockstep), np.zeros(len(link.motors))
     while True:
         now, t, reading, age = pacer.next_tick()
-        if stop.is_set() and ending is None:
-            safety.trip("Ctrl-C", t)
-        if ending is None and (stop.is_set() or t >= seconds):
-            ending = t
-        if ending is not None and t - ending > DAMPING_BEFORE_EXIT_S:
-            break
         state = state_from_lowstate(reading.msg, link.motors)
-        if ending is not None or safety.check(state, age, t):
-            link.send(zeros, kd=safety.cfg.damping)
+        remote = loop.read_remote(reading, t)
+        if stop.is_set() and loop.ending is None:
+            safety.trip("Ctrl-C", t)
+        if loop.ending is None and (stop.is_set() or t >= seconds or remote.pressed("end")):
+            loop.ending, loop.mode = t, "ending"
+            loop.note(t, "mode", "run ending" + (" (remote)" if remote.pressed("end") else ""))
+        if loop.ending is not None and t - loop.ending > DAMPING_BEFORE_EXIT_S:
+            break
+        tripped = safety.check(state, age, t)
+        if tripped and loop.mode in ("waiting", "policy"):
+            loop.mode = "damping"
+            loop.note(t, "safety", tripped)
+        loop.take_safety_warnings()
+        command = source.command(remote)
+        if loop.mode == "waiting" and (source.fixed is not None or remote.pressed("start")):
+            loop.start_policy(state, t)
+        acted = False
+        if loop.mode == "policy":
+            motors, acted = loop.motor_command(state, t, command)
         else:
-            if t < policy_from:
-                motors = MotorCommand(stand_up_torques(q_default, q_start, state, t), zeros)
-            else:
-                if policy_ticks % controller.substeps == 0:
-                    controller.act(state, command)
-                    result.velocity_estimates.append(controller.velocity_estimate.copy())
-                policy_ticks += 1
-                motors = controller.motor_command(state.q, state.qdot)
-            motors = motors.capped(safety.cap(motors.tau, t))
-            link.send(motors.tau, motors.kd)
-        result.timing.record(now, time.monotonic())
-    result.reason, result.at = safety.tripped, safety.tripped_at
-    return result
+            motors = MotorCommand(zeros, np.full(len(zeros), safety.cfg.damping))
+        link.send(motors.tau, motors.kd)
+        if log is not None:
+            loop.record(t, reading, state, remote, command, motors, acted, age, now)
+        loop.result.timing.record(now, time.monotonic())
+    loop.result.reason, loop.result.at = safety.tripped, safety.tripped_at
+    return loop.result

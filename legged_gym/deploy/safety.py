@@ -4,9 +4,14 @@ Every control tick it caps the torque (ramped from 0 to the full bound over
 the soft start) and checks the triggers; the first trigger latches damping
 mode (kp = 0, kd = `damping`, tau = 0) until the program ends:
 - a stale `lowstate`: the newest reading is older than `stale_s`;
-- a joint beyond SATA's limits (deploy.json's `joint_limits`) by more than `joint_margin`;
+- a joint past the robot's mechanical range (deploy.json's `mechanical_joint_limits`) by more than
+  `mechanical_margin`: a reading a healthy robot cannot give (an encoder, a calibration or a stop has failed),
+  never a joint the policy moved; a joint's stop yields a little under load (MuJoCo's stiff limits let it
+  0.08 rad past in the training scene, measured), hence the margin;
 - a base tilt over `max_tilt_deg` from upright;
-- Ctrl-C (or SIGTERM).
+- the remote's damping combination, or Ctrl-C (or SIGTERM): `trip`.
+A joint past the range the policy was trained to keep (`joint_limits`, SATA's ranges) by more than
+`joint_margin` is a warning, once per joint: the robot can go there, the policy should not.
 """
 
 from dataclasses import dataclass
@@ -15,13 +20,15 @@ from typing import Optional
 import numpy as np
 
 from legged_gym.deploy.observation import RobotState, projected_gravity
+from legged_gym.utils.errors import ConfigError
 
 
 @dataclass
 class SafetyCfg:
     soft_start_s: float = 1.0  # torque cap ramped from 0 to the motor bound
     stale_s: float = 0.020
-    joint_margin: float = 0.2  # [rad] beyond the policy's joint limits
+    mechanical_margin: float = 0.15  # [rad] past the mechanical range: damping mode
+    joint_margin: float = 0.2  # [rad] past the trained range: a warning
     max_tilt_deg: float = 60.0
     damping: float = 4.0  # kd [N m s/rad] in damping mode
 
@@ -30,11 +37,18 @@ class SafetyLayer:
     def __init__(self, cfg: SafetyCfg, spec: dict):
         self.cfg = cfg
         self.joint_names = spec["joint_names"]
-        limits = np.asarray(spec["joint_limits"], dtype=np.float64)
-        self.low, self.high = limits[:, 0] - cfg.joint_margin, limits[:, 1] + cfg.joint_margin
+        if "mechanical_joint_limits" not in spec:
+            raise ConfigError("deploy.json has no mechanical_joint_limits (an export from before them), which the "
+                              "safety layer protects: export the policy again with play.py.")
+        mechanical = np.asarray(spec["mechanical_joint_limits"], dtype=np.float64)
+        self.low, self.high = mechanical[:, 0] - cfg.mechanical_margin, mechanical[:, 1] + cfg.mechanical_margin
+        trained = np.asarray(spec["joint_limits"], dtype=np.float64)
+        self.warn_low, self.warn_high = trained[:, 0] - cfg.joint_margin, trained[:, 1] + cfg.joint_margin
         self.bound = np.asarray(spec["actuator"]["torque_bound"], dtype=np.float64)
         self.tripped: Optional[str] = None
         self.tripped_at: Optional[float] = None
+        self.warned = np.zeros(len(self.joint_names), dtype=bool)
+        self.warnings: list[tuple[float, str]] = []  # (t, text), each joint's first time past its trained range
 
     def trip(self, reason: str, t: float) -> None:
         if self.tripped is None:
@@ -47,15 +61,24 @@ class SafetyLayer:
         outside = np.flatnonzero((state.q < self.low) | (state.q > self.high))
         if outside.size:
             j = outside[0]
-            self.trip(f"joint {self.joint_names[j]} at {state.q[j]:.2f} rad, beyond its limits "
+            self.trip(f"joint {self.joint_names[j]} at {state.q[j]:.2f} rad, past its mechanical range "
                       f"[{self.low[j]:.2f}, {self.high[j]:.2f}] (margin included)", t)
+        self._warn_past_trained_range(state.q, t)
         tilt = np.degrees(np.arccos(np.clip(-projected_gravity(state.quat)[2], -1.0, 1.0)))
         if tilt > self.cfg.max_tilt_deg:
             self.trip(f"base tilted {tilt:.0f} deg (limit {self.cfg.max_tilt_deg:.0f})", t)
         return self.tripped
 
+    def _warn_past_trained_range(self, q: np.ndarray, t: float) -> None:
+        new = ((q < self.warn_low) | (q > self.warn_high)) & ~self.warned
+        for j in np.flatnonzero(new):
+            self.warnings.append((t, f"joint {self.joint_names[j]} at {q[j]:.2f} rad, past its trained range "
+                                     f"[{self.warn_low[j]:.2f}, {self.warn_high[j]:.2f}] (margin included)"))
+        self.warned |= new
+
     def cap(self, tau: np.ndarray, t: float) -> np.ndarray:
-        """The torque the motors get during the soft start: the bound scaled by t / soft_start_s."""
+        """The torque the motors get during the soft start: the bound scaled by t / soft_start_s (t: since the
+        policy started)."""
         ramp = min(t / self.cfg.soft_start_s, 1.0) if self.cfg.soft_start_s > 0 else 1.0
         return np.clip(tau, -ramp * self.bound, ramp * self.bound)
 

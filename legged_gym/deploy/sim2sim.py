@@ -1,6 +1,11 @@
-"""The exported policy in plain MuJoCo, in lockstep with the physics: deploy_mujoco.py's rollout.
+"""The exported policy in plain MuJoCo, in lockstep with the physics: deploy_mujoco.py's rollout; and the two
+worlds a robot-side run can meet.
 
-The robot starts from the scene's `start` keyframe; the sensors are the
+"training": the export's scene.xml, the world the policy was trained in (its joint stops, this project's joint
+model and contacts). "robot": the Go2 as it is built, the DDS stand-in's default: the mechanical joint ranges
+(deploy.json's `mechanical_joint_limits`), Unitree's joint model (damping 0.1 N m s/rad, friction loss 0.2 N m,
+armature 0.01 kg m^2) and Unitree's foot contact (friction 0.4, torsional and rolling, elliptic cones), with
+the solver converged rather than fast. The robot starts from the scene's `start` keyframe; the sensors are the
 scene's IMU (orientation, gyroscope, accelerometer) and joint encoders.
 """
 
@@ -15,6 +20,38 @@ from legged_gym.deploy.controller import Controller
 from legged_gym.deploy.observation import RobotState, body_frame, projected_gravity
 from legged_gym.metrics.falls import FallDetector
 from legged_gym.metrics.summary import Summary
+from legged_gym.robots import go2
+from legged_gym.utils.errors import ConfigError
+
+
+WORLDS = ("robot", "training")
+
+
+def load_world(export_dir: Path, spec: dict, world: str = "training") -> mujoco.MjModel:
+    """The export's scene as `world` (module docstring)."""
+    scene = mujoco.MjSpec.from_file(str(Path(export_dir) / spec["scene"]))
+    if world == "robot":
+        as_built(scene, spec)
+    elif world != "training":
+        raise ConfigError(f"world must be one of {WORLDS}, got '{world}'.")
+    return scene.compile()
+
+
+def as_built(scene: mujoco.MjSpec, spec: dict) -> None:
+    """The Go2 as it is built, in place: mechanical stops, Unitree's joints and feet, a converged solver."""
+    if "mechanical_joint_limits" not in spec:
+        raise ConfigError("deploy.json has no mechanical_joint_limits (an export from before them): export the "
+                          "policy again with play.py, or use the training world.")
+    for name, limits in zip(spec["joint_names"], spec["mechanical_joint_limits"]):
+        joint = scene.joint(name)
+        joint.range = list(limits)
+        joint.damping = [go2.UNITREE_JOINT["damping"], 0.0, 0.0]  # viscous only (MuJoCo's damping polynomial)
+        joint.frictionloss, joint.armature = go2.UNITREE_JOINT["frictionloss"], go2.UNITREE_JOINT["armature"]
+    for pair in scene.pairs:
+        if pair.geomname2.endswith("_foot_collision"):
+            pair.condim, pair.friction = 6, list(go2.UNITREE_FOOT_FRICTION)
+    scene.option.cone, scene.option.impratio = mujoco.mjtCone.mjCONE_ELLIPTIC, 100.0
+    scene.option.iterations, scene.option.ls_iterations = 100, 50
 
 
 def read_sensors(model: mujoco.MjModel, data: mujoco.MjData, qadr, dadr) -> RobotState:
@@ -25,12 +62,12 @@ def read_sensors(model: mujoco.MjModel, data: mujoco.MjData, qadr, dadr) -> Robo
                       q=data.qpos[qadr].copy(), qdot=data.qvel[dadr].copy())
 
 
-def rollout(export_dir: Path, command, seconds: float, latency_substeps: int = 0) -> Summary:
+def rollout(export_dir: Path, command, seconds: float, latency_substeps: int = 0, world: str = "training") -> Summary:
     """`latency_substeps`: each motor command reaches the motors this many physics substeps after the state it
     was computed from (0: at once, as in training); the motors apply it with their qdot of that moment."""
     controller = Controller(export_dir)
     spec = controller.spec
-    model = mujoco.MjModel.from_xml_path(str(export_dir / spec["scene"]))
+    model = load_world(export_dir, spec, world)
     data = mujoco.MjData(model)
     mujoco.mj_resetDataKeyframe(model, data, model.key(spec["start"]["keyframe"]).id)
     mujoco.mj_forward(model, data)

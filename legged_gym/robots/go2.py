@@ -32,3 +32,17 @@ def pose(joint_names, by_part: dict) -> list[float]:
             return by_part.get("rear_thigh", by_part["thigh"])
         return by_part[part(name)]
     return [mirrored(n, left(n)) for n in joint_names]
+
+
+# Unitree's own Go2 joint model (unitree_mujoco's go2.xml, as MuJoCo Menagerie's): what the DDS stand-in simulates
+UNITREE_JOINT = {"damping": 0.1, "frictionloss": 0.2, "armature": 0.01}  # [N m s/rad], [N m], [kg m^2]
+# ...and its feet: spheres whose own friction decides the contact (sliding, torsional, rolling), condim 6
+UNITREE_FOOT_FRICTION = (0.4, 0.4, 0.02, 0.01, 0.01)
+
+# The wireless remote as lowstate.wireless_remote carries it (40 bytes; Unitree's unitree_mujoco bridge fills it the
+# same way from a gamepad): button bits in the little-endian uint16 of bytes 2-3, in this order from bit 0...
+REMOTE_SIZE = 40
+REMOTE_BUTTONS = ("R1", "L1", "start", "select", "R2", "L2", "F1", "F2",
+                  "A", "B", "X", "Y", "up", "right", "down", "left")
+# ...and the sticks as float32 in [-1, 1] at these byte offsets: x positive to the right, y positive forward (up)
+REMOTE_STICKS = {"lx": 4, "rx": 8, "ry": 12, "ly": 20}

@@ -1,18 +1,34 @@
-"""Run an exported policy on a Unitree Go2 over unitree_sdk2 (low-level torque mode), behind a safety layer.
+"""Run an exported policy on a Unitree Go2 over unitree_sdk2 (low-level torque mode), behind a safety layer,
+steered by the Go2's remote.
 
-    python legged_gym/scripts/deploy_go2.py --policy resources/policies/go2_sata --net eth0 --release_sport_mode
+    python legged_gym/scripts/deploy_go2.py --pretrained --net eth0 --release_sport_mode     # go2_sata_robot
     python legged_gym/scripts/deploy_go2.py --pretrained --net lo                # against go2_dds_sim.py
-    python legged_gym/scripts/deploy_go2.py --pretrained go2_sata --net eth0 --dry_run
+    python legged_gym/scripts/deploy_go2.py --pretrained go2_sata --net lo --command 1,0,0 --seconds 10
 
 Reads `rt/lowstate`, builds the observation deploy.json describes, runs the
 policy and its actuator once per physics substep (200 Hz) and publishes
-`rt/lowcmd` (kp = kd = 0, the torque, the SDK's CRC). Start with the robot
-lying on the ground. The safety layer ramps the torque cap over the first
-second and switches to damping mode on a stale lowstate, a joint past its
-limits, a base tilt over 60 degrees, or Ctrl-C (see legged_gym/deploy/safety.py).
+`rt/lowcmd` (kp = 0, the torque, kd = 0 or the Hill stage's damping gain, the
+SDK's CRC). Start with the robot lying on the ground.
+
+By default the remote steers (legged_gym/deploy/remote.py): the motors stay in
+damping mode until L2 + A starts the policy (from lying, it stands up), the sticks
+give the command within the ranges it was trained for, released sticks stand,
+L2 + B latches damping mode, L2 + select ends the run. A person holds the remote,
+so nothing moves until they mean it to: the safe default for a real robot.
+`--command vx,vy,yaw` is a scripted run instead: the policy starts at once and
+follows that command for `--seconds` (the remote's damping and end combinations
+still work).
+
+The safety layer ramps the torque cap over the policy's first second and
+switches to damping mode on a stale lowstate, a joint reading past its
+mechanical range, a base tilt over 60 degrees, the remote's damping combination
+or Ctrl-C; a joint past the range the policy was trained to keep is a warning
+(legged_gym/deploy/safety.py). Every tick goes to a run log (`--log`, MCAP:
+legged_gym/deploy/run_log.py; `plot_run.py` and `replay_run.py` read it).
 `--dry_run` reads the robot and runs the policy but sends nothing. On exit it
-prints loop-timing statistics and what, if anything, tripped the safety layer.
-Exit status: 0, or 3 when a trigger other than Ctrl-C engaged damping mode.
+prints loop-timing statistics, what tripped the safety layer, the warnings and
+the log's path. Exit status: 0, or 3 when a trigger other than Ctrl-C, the
+remote's damping or its end engaged damping mode.
 
 `--lockstep`, against `go2_dds_sim.py --lockstep` only: each tick answers the
 stand-in's next lowstate instead of the wall clock's 5 ms, and the stand-in steps
@@ -24,19 +40,24 @@ import argparse
 import signal
 import sys
 import threading
+import time
 from pathlib import Path
 
 import torch
 
 from legged_gym.deploy.controller import Controller
-from legged_gym.deploy.robot_loop import REALTIME_SWITCH_S, run
+from legged_gym.deploy.remote import KEY_MAP
+from legged_gym.deploy.robot_loop import REALTIME_SWITCH_S, CommandSource, run
+from legged_gym.deploy.run_log import RunLogWriter, run_metadata
 from legged_gym.deploy.safety import SafetyCfg, SafetyLayer
 from legged_gym.deploy.unitree import Go2Link, import_sdk, release_sport_mode
 from legged_gym.utils.cli import parse_command
 from legged_gym.utils.errors import ConfigError
-from legged_gym.utils.runs import pretrained_policy_dir
+from legged_gym.utils.runs import LOG_ROOT, pretrained_policy_dir
 
 ROBOT_READY = "go2_sata_robot"
+SCRIPTED_SECONDS = 60.0
+RUN_LOG_DIR = LOG_ROOT / "runs"
 
 
 def parse_args(argv=None):
@@ -48,8 +69,13 @@ def parse_args(argv=None):
                              "for a real Go2's actuation latency)")
     p.add_argument("--net", required=True, help="network interface to the robot (lo: go2_dds_sim.py)")
     p.add_argument("--domain", type=int, default=0, help="DDS domain id (default 0, the robot's)")
-    p.add_argument("--command", type=parse_command, default=[0.0, 0.0, 0.0], help="vx,vy,yaw (default 0,0,0)")
-    p.add_argument("--seconds", type=float, default=60.0, help="torque mode for this long, then damping")
+    p.add_argument("--command", type=parse_command, default=None,
+                   help="vx,vy,yaw: a scripted run at this command (default: the remote steers)")
+    p.add_argument("--seconds", type=float, default=None,
+                   help="end the run after this long, then damping (default: 60 with --command; with the remote, "
+                        "when its end combination or Ctrl-C comes)")
+    p.add_argument("--log", type=Path, default=None,
+                   help=f"the run log (MCAP; default {RUN_LOG_DIR}/<time>_<task>.mcap)")
     p.add_argument("--dry_run", action="store_true", help="read the robot and run the policy; send no lowcmd")
     p.add_argument("--lockstep", action="store_true",
                    help="pace by go2_dds_sim.py --lockstep's lowstate instead of the wall clock (needs --net lo)")
@@ -57,7 +83,10 @@ def parse_args(argv=None):
                    help="switch off Unitree's sport-mode service first (it sends lowcmd of its own)")
     d = SafetyCfg()
     p.add_argument("--stale_ms", type=float, default=d.stale_s * 1e3, help="damping when lowstate is older")
-    p.add_argument("--joint_margin", type=float, default=d.joint_margin, help="[rad] beyond the joint limits")
+    p.add_argument("--mechanical_margin", type=float, default=d.mechanical_margin,
+                   help="[rad] damping mode when a joint reads this far past its mechanical range")
+    p.add_argument("--joint_margin", type=float, default=d.joint_margin,
+                   help="[rad] a warning when a joint is this far past the range the policy was trained to keep")
     p.add_argument("--max_tilt_deg", type=float, default=d.max_tilt_deg)
     p.add_argument("--damping", type=float, default=d.damping, help="kd [N m s/rad] in damping mode")
     args = p.parse_args(argv)
@@ -74,27 +103,48 @@ def main(argv=None) -> int:
         signal.signal(sig, lambda *_: stop.set())
     torch.set_num_threads(1)
     sys.setswitchinterval(REALTIME_SWITCH_S)
+    log = None
     try:
         export_dir = pretrained_policy_dir(args.pretrained) if args.pretrained else Path(args.policy)
         controller = Controller(export_dir)
+        safety = SafetyLayer(SafetyCfg(stale_s=args.stale_ms / 1e3, mechanical_margin=args.mechanical_margin,
+                                       joint_margin=args.joint_margin, max_tilt_deg=args.max_tilt_deg,
+                                       damping=args.damping), controller.spec)
+        source = CommandSource(controller.spec, controller.sim_dt, args.command)
+        seconds = args.seconds or (SCRIPTED_SECONDS if args.command is not None else float("inf"))
         sdk = import_sdk()
         link = Go2Link(sdk, controller.spec["joint_names"], args.net, args.domain, publish=not args.dry_run)
         if args.release_sport_mode:
             release_sport_mode(sdk)
-        safety = SafetyLayer(SafetyCfg(stale_s=args.stale_ms / 1e3, joint_margin=args.joint_margin,
-                                       max_tilt_deg=args.max_tilt_deg, damping=args.damping), controller.spec)
-        lo, hi = controller.trained_latency_ms
-        hill = "; Hill stage on the motors (kd)" if controller.spec["actuator"].get("hill_on_motor") else ""
+        log_path = args.log or default_log_path(controller.spec["task"])
+        log = RunLogWriter(log_path, run_metadata(export_dir, controller.spec, sys.argv))
         print(f"{export_dir}: {controller.spec['task']} at {1 / controller.sim_dt:.0f} Hz on {args.net}, "
-              f"command {args.command}{', dry run' if args.dry_run else ''}; trained for {lo:g}-{hi:g} ms of "
-              f"actuation latency{hill}", flush=True)
-        result = run(controller, link, safety, args.command, args.seconds, stop, args.lockstep)
+              f"{describe(args, controller)}", flush=True)
+        result = run(controller, link, safety, source, seconds, stop, args.lockstep, log)
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
+    finally:
+        if log is not None:
+            log.close()
     print(result.report(), flush=True)
     print(f"lowstate: {link.received} received, longest gap {link.max_gap_s * 1e3:.1f} ms", flush=True)
-    return 3 if result.reason not in (None, "Ctrl-C") else 0
+    print(f"run log: {log.path} ({log.ticks} ticks)", flush=True)
+    return 3 if result.reason not in (None, "Ctrl-C") and not result.reason.startswith("remote") else 0
+
+
+def describe(args, controller: Controller) -> str:
+    """The run's first line after the policy's name: the command's source, the latency it was trained for."""
+    lo, hi = controller.trained_latency_ms
+    hill = "; Hill stage on the motors (kd)" if controller.spec["actuator"].get("hill_on_motor") else ""
+    keys = ", ".join(f"{'+'.join(combo)} {action}" for action, combo in KEY_MAP.items())
+    steer = f"command {args.command}" if args.command is not None else f"steered by the remote ({keys})"
+    return (f"{steer}{', dry run' if args.dry_run else ''}; trained for {lo:g}-{hi:g} ms of actuation "
+            f"latency{hill}")
+
+
+def default_log_path(task: str) -> Path:
+    return RUN_LOG_DIR / f"{time.strftime('%Y-%m-%d_%H-%M-%S')}_{task}.mcap"
 
 
 if __name__ == "__main__":

@@ -5,9 +5,10 @@ import pytest
 
 from legged_gym.deploy.observation import RobotState
 from legged_gym.deploy.safety import LoopTiming, SafetyCfg, SafetyLayer
+from legged_gym.utils.errors import ConfigError
 
 SPEC = {"joint_names": ["FL_calf_joint", "FL_thigh_joint"], "joint_limits": [[-2.72, -0.84], [0.0, 1.5]],
-        "actuator": {"torque_bound": [35.55, 23.7]}}
+        "mechanical_joint_limits": [[-2.72, -0.84], [-1.57, 3.49]], "actuator": {"torque_bound": [35.55, 23.7]}}
 LEVEL = np.array([1.0, 0.0, 0.0, 0.0])
 
 
@@ -29,7 +30,8 @@ def test_all_well_keeps_torque_mode():
 
 @pytest.mark.parametrize("kwargs, words", [
     ({"age_s": 0.025}, "stale lowstate (25 ms old"),
-    ({"state": reading(q=(-0.5, 0.8))}, "joint FL_calf_joint at -0.50 rad"),
+    ({"state": reading(q=(-0.5, 0.8))}, "joint FL_calf_joint at -0.50 rad, past its mechanical range"),
+    ({"state": reading(q=(-1.5, 3.7))}, "joint FL_thigh_joint at 3.70 rad, past its mechanical range"),
     ({"state": reading(quat=(np.cos(np.radians(35)), np.sin(np.radians(35)), 0.0, 0.0))}, "base tilted 70 deg"),
 ])
 def test_each_trigger_latches_damping_mode_with_its_reason(kwargs, words):
@@ -39,8 +41,24 @@ def test_each_trigger_latches_damping_mode_with_its_reason(kwargs, words):
     assert words in safety.check(reading(), 0.004, 3.0) and safety.tripped_at == 2.0  # latched
 
 
-def test_joint_within_the_margin_past_its_limit_is_tolerated():
-    assert SafetyLayer(SafetyCfg(joint_margin=0.2), SPEC).check(reading(q=(-0.7, 1.6)), 0.0, 1.0) is None
+def test_a_joint_a_little_past_its_mechanical_stop_is_tolerated():
+    # a stop yields under load: MuJoCo's stiff limits let a calf 0.08 rad past it
+    assert SafetyLayer(SafetyCfg(mechanical_margin=0.15), SPEC).check(reading(q=(-0.74, 1.0)), 0.0, 1.0) is None
+
+
+def test_a_joint_past_its_trained_range_warns_once_and_keeps_torque_mode():
+    safety = SafetyLayer(SafetyCfg(joint_margin=0.2), SPEC)
+    assert safety.check(reading(q=(-1.5, 1.6)), 0.0, 1.0) is None and not safety.warnings  # inside the margin
+    assert safety.check(reading(q=(-1.5, 1.75)), 0.0, 1.5) is None  # the stand-up swing of issue 38: 1.70-1.73 rad
+    assert safety.check(reading(q=(-1.5, 1.9)), 0.0, 2.0) is None
+    assert safety.warnings == [(1.5, "joint FL_thigh_joint at 1.75 rad, past its trained range [-0.20, 1.70] "
+                                     "(margin included)")]
+
+
+def test_an_export_without_mechanical_limits_is_refused_with_the_fix():
+    old = {k: v for k, v in SPEC.items() if k != "mechanical_joint_limits"}
+    with pytest.raises(ConfigError, match="export the policy again with play.py"):
+        SafetyLayer(SafetyCfg(), old)
 
 
 def test_loop_timing_reports_late_ticks():
