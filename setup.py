@@ -20,6 +20,7 @@ setup(
         "imageio-ffmpeg",  # its MP4 encoder, a bundled ffmpeg binary
         "matplotlib",  # play.py --plot
         "tqdm",  # progress bars on the long commands (evaluate, robustness, ablation, fit_estimator, videos)
+        "mcap",  # robot-side run logs (deploy_go2 writes them; plot_run, replay_run and Foxglove Studio read them)
     ],
     extras_require={
         "test": ["pytest"],

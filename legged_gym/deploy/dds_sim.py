@@ -44,7 +44,7 @@ import numpy as np
 from legged_gym.deploy.spec import load_spec
 from legged_gym.deploy.observation import body_frame, projected_gravity
 from legged_gym.deploy.remote import Keyboard, parse_script, scripted_bytes
-from legged_gym.deploy.sim2sim import load_world, read_sensors
+from legged_gym.deploy.sim2sim import foot_forces, load_world, read_sensors
 from legged_gym.deploy.unitree import SDK_LEGS, lowcmd_crc, sdk_motor_index
 from legged_gym.deploy.export import start_qpos
 from legged_gym.metrics.falls import FallDetector
@@ -164,19 +164,8 @@ class DDSStandIn:
         for j, i in enumerate(self.motors):
             s = msg.motor_state[i]
             s.q, s.dq, s.tau_est = float(state.q[j]), float(state.qdot[j]), float(self.tau[j])
-        msg.foot_force = [int(round(f)) for f in self._foot_forces()]
+        msg.foot_force = [int(round(f)) for f in foot_forces(self.model, self.data, self.feet)]
         msg.wireless_remote = list(self._remote_bytes())
-
-    def _foot_forces(self) -> np.ndarray:
-        """Each foot's contact force [N] along the contact normals, in the SDK's leg order."""
-        forces, wrench = np.zeros(len(self.feet)), np.zeros(6)
-        for i in range(self.data.ncon):
-            contact = self.data.contact[i]
-            for k, foot in enumerate(self.feet):
-                if foot in (self.model.geom_bodyid[contact.geom1], self.model.geom_bodyid[contact.geom2]):
-                    mujoco.mj_contactForce(self.model, self.data, i, wrench)
-                    forces[k] += abs(wrench[0])
-        return forces
 
     def _remote_bytes(self) -> bytes:
         if self.keyboard is not None:

@@ -137,14 +137,14 @@ def joint_dynamics_entry(env) -> dict:
     return entry
 
 
-def start_qpos(model: mujoco.MjModel, joint_names, q_default) -> list[float]:
+def start_qpos(model: mujoco.MjModel, joint_names, q_default, quat=(1.0, 0.0, 0.0, 0.0)) -> list[float]:
     """The task's start: the default pose at the lowest base height where no geom touches the floor (lying flat
-    in go2_sata's pose, standing on the feet in go2_position's)."""
+    in go2_sata's pose, standing on the feet in go2_position's); `quat`, the base's orientation."""
     data = mujoco.MjData(model)
     qadr = [model.joint(n).qposadr[0] for n in joint_names]
     for z in np.arange(0.08, 0.4, 0.002):
         data.qpos[:] = model.qpos0
-        data.qpos[2], data.qpos[qadr] = z, q_default
+        data.qpos[2], data.qpos[3:7], data.qpos[qadr] = z, quat, q_default
         mujoco.mj_forward(model, data)
         if all(data.contact[i].dist >= 0 for i in range(data.ncon)):
             break

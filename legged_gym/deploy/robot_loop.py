@@ -127,6 +127,7 @@ class Loop:
         self.mode, self.ending, self.policy_ticks, self.q_start = "waiting", None, 0, None
         self.remote_warnings: set = set()  # the kinds of remote warning already given
         self.safety_warnings_seen = 0
+        self.first_tick = time.monotonic()  # the wall clock's start of the run's ticks (the log's `wall_s`)
 
     def note(self, t: float, kind: str, text: str) -> None:
         if self.log is not None:
@@ -183,7 +184,7 @@ class Loop:
             "action": self.controller.action if acted else None,
             "velocity_estimate": self.controller.velocity_estimate if acted else None,
             "tau": motors.tau, "kd": motors.kd, "age_ms": age * 1e3,
-            "compute_ms": (time.monotonic() - start) * 1e3})
+            "wall_s": start - self.first_tick, "compute_ms": (time.monotonic() - start) * 1e3})
 
 
 def run(controller: Controller, link: Go2Link, safety: SafetyLayer, source: CommandSource, seconds: float,

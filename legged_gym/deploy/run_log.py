@@ -29,6 +29,8 @@ from mcap.records import Channel, Footer, Message, Metadata
 from mcap.stream_reader import StreamReader
 from mcap.writer import Writer
 
+from legged_gym.utils.errors import ConfigError
+
 FLUSH_S = 1.0
 DECIMALS = 6  # floats as written: micro-radians, micro-newton-metres
 TOPICS = ("/tick", "/event")
@@ -151,3 +153,14 @@ def read_run_log(path: Path) -> RunLog:
             elif isinstance(record, Message):
                 (ticks if topics.get(record.channel_id) == "/tick" else events).append(json.loads(record.data))
     return RunLog(metadata, ticks, events, complete)
+
+
+def open_run(path: Path, policy=None) -> tuple[RunLog, Path]:
+    """A run log and the export folder it names (or `policy`), with a clear error if either is missing."""
+    if not Path(path).is_file():
+        raise ConfigError(f"no run log at {path}: deploy_go2.py prints its log's path at the end of a run.")
+    log = read_run_log(path)
+    export_dir = Path(policy or log.metadata.get("export", ""))
+    if not (export_dir / "deploy.json").is_file():
+        raise ConfigError(f"the export {export_dir} the log names is not here: give it with --policy.")
+    return log, export_dir

@@ -62,6 +62,19 @@ def read_sensors(model: mujoco.MjModel, data: mujoco.MjData, qadr, dadr) -> Robo
                       q=data.qpos[qadr].copy(), qdot=data.qvel[dadr].copy())
 
 
+def foot_forces(model: mujoco.MjModel, data: mujoco.MjData, feet) -> np.ndarray:
+    """Each foot body's contact force [N] along the contact normals (the Go2's foot sensors), in `feet`'s order."""
+    forces, wrench = np.zeros(len(feet)), np.zeros(6)
+    for i in range(data.ncon):
+        contact = data.contact[i]
+        bodies = (model.geom_bodyid[contact.geom1], model.geom_bodyid[contact.geom2])
+        for k, foot in enumerate(feet):
+            if foot in bodies:
+                mujoco.mj_contactForce(model, data, i, wrench)
+                forces[k] += abs(wrench[0])
+    return forces
+
+
 def rollout(export_dir: Path, command, seconds: float, latency_substeps: int = 0, world: str = "training") -> Summary:
     """`latency_substeps`: each motor command reaches the motors this many physics substeps after the state it
     was computed from (0: at once, as in training); the motors apply it with their qdot of that moment."""

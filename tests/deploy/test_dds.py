@@ -14,6 +14,9 @@ import pytest
 
 from legged_gym.deploy import sim2sim
 from legged_gym.deploy.rehearsal import SCRIPTS, Rehearsal, own_core, own_domain, rehearse, start_stand_in
+from legged_gym.deploy.replay import log_series, side_figures, simulate
+from legged_gym.deploy.run_log import FLUSH_S, read_run_log
+from legged_gym.deploy.spec import load_spec
 from legged_gym.deploy.unitree import import_sdk, lowcmd_crc, sdk_motor_index
 from legged_gym.utils.errors import ConfigError
 from legged_gym.utils.runs import pretrained_policy_dir
@@ -78,7 +81,7 @@ LOCKSTEP_REL = 0.08
 def lockstep_walk(policy) -> tuple[dict, dict]:
     """6 s at 1 m/s in lockstep over DDS from lying, checked to run clean and to agree with deploy_mujoco's
     lockstep rollout; both figures."""
-    run = rehearse(policy, [1.0, 0.0, 0.0], 6.0, lockstep=True)
+    run = rehearse(policy, [1.0, 0.0, 0.0], 6.0, lockstep=True, world="training")
     assert run.deploy_rc == 0, run.deploy_out
     ticks = int(re.search(r"loop timing: (\d+) ticks at 200 Hz", run.deploy_out).group(1))
     assert "no trigger" in run.deploy_out and ticks == 1401, run.deploy_out  # 6 s of torque mode, 1 s of damping
@@ -120,7 +123,8 @@ def test_dds_fault_puts_the_robot_in_damping_mode_when_it_happens(dds, fault, re
 
 def ctrl_c_after(seconds: float) -> Rehearsal:
     """deploy_go2 against the stand-in, both in lockstep, Ctrl-C after `seconds` of the wall clock."""
-    both = ["--policy", str(POLICY), "--domain", str(own_domain()), "--seconds", "600", "--lockstep"]
+    both = ["--policy", str(POLICY), "--domain", str(own_domain()), "--seconds", "600", "--lockstep",
+            "--command", "0,0,0"]
     sim, first_sim = start_stand_in(both)
     try:
         deploy = subprocess.Popen([sys.executable, str(SCRIPTS / "deploy_go2.py"), *both, "--net", "lo"],
@@ -154,6 +158,97 @@ def test_dds_real_time_rehearsal_talks_over_dds(dds):
     assert "loop timing:" in run.deploy_out and "safety:" in run.deploy_out, run.deploy_out
     received = int(re.search(r"lowcmd: (\d+) received", run.sim_out).group(1))
     assert received >= 500 and "0 dropped for a bad CRC" in run.sim_out, run.sim_out  # 2 s of torque, 1 s of damping
+
+
+# by the remote alone, in the stand-in's robot world: start, stand, walk (left stick 0.7: 1.0 m/s), turn (right
+# stick -0.7: 1.0 rad/s), sticks released (stand), damping; times after deploy_go2's first lowcmd
+REMOTE_DRIVE = "0:L2+A; 0.3:; 1.5:ly=0.7; 6:rx=-0.7; 9.5:; 12.5:L2+B"
+
+
+def window(log, name: str, start: float, end: float) -> np.ndarray:
+    t = log.t
+    return log.series(name)[(t >= start) & (t < end)]
+
+
+@pytest.fixture(scope="module")
+def remote_drive(dds, tmp_path_factory):
+    """One lockstep rehearsal of go2_sata_robot steered by REMOTE_DRIVE alone, and its run log."""
+    path = tmp_path_factory.mktemp("remote") / "drive.mcap"
+    run = rehearse(POLICY, None, 14.0, lockstep=True, remote=REMOTE_DRIVE, deploy_args=["--log", str(path)])
+    assert run.deploy_rc == 0 and "steered by the remote" in run.deploy_out, run.deploy_out
+    return run, read_run_log(run.log_path)
+
+
+def test_dds_the_remote_alone_walks_turns_stands_and_damps(remote_drive):
+    _, log = remote_drive
+    walk = np.nanmean(window(log, "velocity_estimate", 3.5, 6.0), axis=0)
+    turn = window(log, "gyro", 7.5, 9.5)[:, 2].mean()
+    stand = np.nanmean(window(log, "velocity_estimate", 11.0, 12.5), axis=0)
+    assert walk[0] >= 0.8 and turn >= 0.6 and np.hypot(*stand[:2]) < 0.1, (walk, turn, stand)
+    modes = [tick["mode"] for tick in log.ticks]
+    first_b = next(i for i, tick in enumerate(log.ticks) if "B" in tick["remote"]["buttons"])
+    assert modes[first_b - 1] == "policy" and modes[first_b] == "damping"  # latched in the tick it came
+    assert log.ticks[first_b]["tau"] == [0.0] * 12 and log.ticks[first_b]["kd"] == [4.0] * 12
+    assert set(modes[first_b:]) <= {"damping", "ending"}
+
+
+def test_dds_a_rehearsals_run_log_has_every_tick(remote_drive):
+    run, log = remote_drive
+    ticks = int(re.search(r"loop timing: (\d+) ticks", run.deploy_out).group(1))
+    assert log.complete and len(log.ticks) == ticks, (len(log.ticks), ticks)
+    assert np.allclose(np.diff(log.t), 0.005) and log.metadata["task"] == "go2_sata_robot"
+    assert len(log.metadata["policy_sha256"]) == 64 and log.metadata["host"]
+
+
+def test_dds_a_rehearsals_replay_agrees_with_its_log(remote_drive):
+    _, log = remote_drive
+    spec = load_spec(POLICY)
+    qdot_limit, dt = np.asarray(spec["actuator"]["qdot_limit"]), spec["control"]["sim_dt"]
+    robot = side_figures(log_series(log), dt, qdot_limit, 60.0)
+    sim = side_figures(simulate(log, POLICY), dt, qdot_limit, 60.0)
+    # the same world and export, tick for tick; only the lowstate's float32 rounding differs (walking is chaotic)
+    assert abs(robot["vx_err"] - sim["vx_err"]) < 0.03 and abs(robot["yaw_err"] - sim["yaw_err"]) < 0.05, (robot, sim)
+    assert within(sim["tau_mean"], robot["tau_mean"], LOCKSTEP_REL) and not sim["fell"] and not robot["fell"]
+    assert np.abs(robot["duty"] - sim["duty"]).max() < 0.1, (robot["duty"], sim["duty"])
+
+
+def test_plot_run_draws_a_rehearsals_log(remote_drive, tmp_path):
+    from legged_gym.scripts import plot_run
+    run, _ = remote_drive
+    assert plot_run.main([str(run.log_path), "--out", str(tmp_path / "run.png")]) == 0
+    assert (tmp_path / "run.png").stat().st_size > 20_000
+
+
+SATA_POLICIES = ["go2_sata", "go2_sata_turning", "go2_sata_fast", "go2_sata_fast_turning", "go2_sata_no_biomech",
+                 "go2_sata_no_growth", "go2_sata_1000", "go2_sata_robot", "go2_sata_robot_sent"]
+
+
+@pytest.mark.parametrize("task", SATA_POLICIES)
+def test_dds_shipped_sata_policy_stands_up_from_lying_with_no_trigger_on_the_robots_joint_ranges(dds, task):
+    run = rehearse(pretrained_policy_dir(task), [0.0, 0.0, 0.0], 3.0, lockstep=True)  # the robot world
+    assert run.deploy_rc == 0 and "no trigger" in run.deploy_out, run.deploy_out
+    assert run.height >= 0.25, run.sim_out
+
+
+def test_dds_a_run_log_cut_by_sigkill_opens_with_all_but_its_last_second(dds, tmp_path):
+    both = ["--policy", str(POLICY), "--domain", str(own_domain()), "--seconds", "600"]
+    sim, _ = start_stand_in(both)
+    try:
+        deploy = subprocess.Popen([sys.executable, str(SCRIPTS / "deploy_go2.py"), *both, "--net", "lo", "--log",
+                                   str(tmp_path / "cut.mcap")], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                  text=True, preexec_fn=own_core("deploy"))
+        deploy.stdout.readline()  # the controller and DDS are up: the loop starts
+        time.sleep(4.0)
+        deploy.kill()
+        deploy.wait(timeout=30)
+        sim.send_signal(signal.SIGINT)
+        sim_out = sim.communicate(timeout=30)[0]
+    finally:
+        sim.kill()
+    sent = int(re.search(r"lowcmd: (\d+) received", sim_out).group(1))
+    log = read_run_log(tmp_path / "cut.mcap")
+    assert not log.complete and log.metadata["task"] == "go2_sata_robot"
+    assert 0 <= sent - len(log.ticks) <= 200 * FLUSH_S + 50, (sent, len(log.ticks))  # 200 ticks a second
 
 
 def test_rehearsal_puts_the_stand_in_and_the_controller_on_different_cores():
