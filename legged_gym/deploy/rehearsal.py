@@ -14,6 +14,7 @@ import sys
 import threading
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Optional
 
 from legged_gym import LEGGED_GYM_ROOT_DIR
 from legged_gym.deploy.sim2sim import rollout
@@ -35,20 +36,21 @@ def own_core(process: str):
     return lambda: os.sched_setaffinity(0, {core})
 
 
-def start_stand_in(args: list[str]) -> tuple[subprocess.Popen, str]:
-    """go2_dds_sim.py with `args` on its own core, once its channels are open (its line "go2_dds_sim: ..."),
-    and what it has said so far. A fixed head start was not enough on a busy machine: deploy_go2 gave up waiting for
-    lowstate before the stand-in had imported."""
-    sim = subprocess.Popen([sys.executable, str(SCRIPTS / "go2_dds_sim.py"), *args], stdout=subprocess.PIPE,
+def start_stand_in(args: list[str], script: str = "go2_dds_sim") -> tuple[subprocess.Popen, str]:
+    """The stand-in `script` (go2_dds_sim, or unitree_mujoco_sim) with `args` on its own core, once its channels are
+    open (its line "<script>: ..."), and what it has said so far. A fixed head start was not enough on a busy
+    machine: deploy_go2 gave up waiting for lowstate before the stand-in had imported."""
+    sim = subprocess.Popen([sys.executable, str(SCRIPTS / f"{script}.py"), *args], stdout=subprocess.PIPE,
                            stderr=subprocess.STDOUT, text=True, preexec_fn=own_core("sim"))
+    marker = "unitree_mujoco:" if script == "unitree_mujoco_sim" else f"{script}:"
     watchdog = threading.Timer(STAND_IN_START_S, sim.kill)
     watchdog.start()
     said = ""
     try:
-        while not said.splitlines()[-1:] or not said.splitlines()[-1].startswith("go2_dds_sim:"):
+        while not said.splitlines()[-1:] or not said.splitlines()[-1].startswith(marker):
             line = sim.stdout.readline()
             if not line:  # the stand-in exited, or the watchdog ended it
-                raise RuntimeError(f"go2_dds_sim.py did not start within {STAND_IN_START_S:.0f} s:\n{said}")
+                raise RuntimeError(f"{script}.py did not start within {STAND_IN_START_S:.0f} s:\n{said}")
             said += line
     finally:
         watchdog.cancel()
@@ -88,19 +90,24 @@ def own_domain() -> int:
 
 
 def rehearse(export_dir: Path, command, seconds: float, fault=None, fault_at: float = 2.0, domain=None,
-             deploy_args=(), lockstep: bool = False, world: str = "robot", remote: str = "") -> Rehearsal:
+             deploy_args=(), lockstep: bool = False, world: str = "robot", remote: str = "",
+             unitree_mujoco: Optional[Path] = None) -> Rehearsal:
     """`command` None: deploy_go2 steered by the stand-in's scripted `remote` (remote.py's format); otherwise a
-    scripted run at `command`. `world`: the stand-in's (sim2sim.WORLDS). `domain`: by default this process's own
-    (`own_domain`)."""
+    scripted run at `command`. `world`: the stand-in's (sim2sim.WORLDS). `unitree_mujoco`: a checkout of Unitree's
+    simulator, the stand-in instead of go2_dds_sim (real time; no remote, fault or world). `domain`: by default this
+    process's own (`own_domain`)."""
     domain = own_domain() if domain is None else domain
     cmd = ",".join(str(c) for c in (command if command is not None else [0.0, 0.0, 0.0]))
     pacing = ["--lockstep"] if lockstep else []
-    sim_args = ["--policy", str(export_dir), "--domain", str(domain), "--seconds", str(seconds + 120), "--command", cmd,
-                "--world", world, "--remote", remote, *pacing]
-    if fault:
-        sim_args += ["--fault", fault, "--fault_at", str(fault_at)]
+    sim_args = ["--policy", str(export_dir), "--domain", str(domain), "--seconds", str(seconds + 120), "--command", cmd]
+    if unitree_mujoco is not None:
+        sim, first = start_stand_in([*sim_args, "--unitree_mujoco", str(unitree_mujoco)], "unitree_mujoco_sim")
+    else:
+        sim_args += ["--world", world, "--remote", remote, *pacing]
+        if fault:
+            sim_args += ["--fault", fault, "--fault_at", str(fault_at)]
+        sim, first = start_stand_in(sim_args)
     steer = ["--command", cmd] if command is not None else []
-    sim, first = start_stand_in(sim_args)
     try:
         deploy = subprocess.run([sys.executable, str(SCRIPTS / "deploy_go2.py"), "--policy", str(export_dir),
                                  "--net", "lo", "--domain", str(domain), "--seconds", str(seconds), *steer,

@@ -208,7 +208,7 @@ def run(controller: Controller, link: Go2Link, safety: SafetyLayer, source: Comm
             loop.note(t, "mode", "run ending" + (" (remote)" if remote.pressed("end") else ""))
         if loop.ending is not None and t - loop.ending > DAMPING_BEFORE_EXIT_S:
             break
-        tripped = safety.check(state, age, t)
+        tripped = safety.check(state, age, t) if loop.ending is None else safety.tripped  # ending: already damped
         if tripped and loop.mode in ("waiting", "policy"):
             loop.mode = "damping"
             loop.note(t, "safety", tripped)

@@ -6,8 +6,9 @@ mode (kp = 0, kd = `damping`, tau = 0) until the program ends:
 - a stale `lowstate`: the newest reading is older than `stale_s`;
 - a joint past the robot's mechanical range (deploy.json's `mechanical_joint_limits`) by more than
   `mechanical_margin`: a reading a healthy robot cannot give (an encoder, a calibration or a stop has failed),
-  never a joint the policy moved; a joint's stop yields a little under load (MuJoCo's stiff limits let it
-  0.08 rad past in the training scene, measured), hence the margin;
+  never a joint the policy moved. A simulated stop yields under load, hence the margin: measured, a calf
+  0.08 rad past it in this project's training scene, 0.16 (go2_sata) and 0.24 rad (go2_position) in Unitree's
+  unitree_mujoco, whose joint limits are MuJoCo's default soft ones (docs/deploy.md);
 - a base tilt over `max_tilt_deg` from upright;
 - the remote's damping combination, or Ctrl-C (or SIGTERM): `trip`.
 A joint past the range the policy was trained to keep (`joint_limits`, SATA's ranges) by more than
@@ -27,7 +28,7 @@ from legged_gym.utils.errors import ConfigError
 class SafetyCfg:
     soft_start_s: float = 1.0  # torque cap ramped from 0 to the motor bound
     stale_s: float = 0.020
-    mechanical_margin: float = 0.15  # [rad] past the mechanical range: damping mode
+    mechanical_margin: float = 0.3  # [rad] past the mechanical range: damping mode
     joint_margin: float = 0.2  # [rad] past the trained range: a warning
     max_tilt_deg: float = 60.0
     damping: float = 4.0  # kd [N m s/rad] in damping mode

@@ -1,0 +1,57 @@
+"""Unitree's own MuJoCo simulator and DDS bridge, headless, as the robot for deploy_go2.py (legged_gym/deploy/
+unitree_sim.py): the rehearsal against a world that is not this project's.
+
+    git clone https://github.com/unitreerobotics/unitree_mujoco ~/unitree_mujoco; pip install pygame
+    python legged_gym/scripts/unitree_mujoco_sim.py --unitree_mujoco ~/unitree_mujoco --pretrained --seconds 14 &
+    python legged_gym/scripts/deploy_go2.py --pretrained --net lo --domain 1 --command 1,0,0 --seconds 10
+
+Loads the checkout's Go2 scene (flat: its obstacle course removed) and its
+bridge, lays the robot in the export's default pose, steps the physics in real
+time at 5 ms until --seconds pass or Ctrl-C, and prints what the robot did in
+play.py's table (`--command` is only the reference for its tracking rows). The
+bridge has no remote without a gamepad: drive deploy_go2 with --command, or plug
+a gamepad in and set unitree_mujoco's config.USE_JOYSTICK.
+"""
+
+import argparse
+import signal
+import sys
+from pathlib import Path
+
+from legged_gym.deploy.robot_loop import REALTIME_SWITCH_S
+from legged_gym.deploy.unitree import import_sdk
+from legged_gym.deploy.unitree_sim import UnitreeStandIn
+from legged_gym.utils.cli import parse_command
+from legged_gym.utils.errors import ConfigError
+from legged_gym.utils.runs import pretrained_policy_dir
+
+
+def main(argv=None) -> int:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--unitree_mujoco", type=Path, required=True, help="your unitree_mujoco checkout")
+    source = p.add_mutually_exclusive_group(required=True)
+    source.add_argument("--policy", help="an exported policy folder: its default (lying) pose")
+    source.add_argument("--pretrained", metavar="TASK", nargs="?", const="go2_sata_robot")
+    p.add_argument("--domain", type=int, default=1, help="DDS domain id (default 1, unitree_mujoco's)")
+    p.add_argument("--seconds", type=float, default=60.0)
+    p.add_argument("--command", type=parse_command, default=[0.0, 0.0, 0.0],
+                   help="the command deploy_go2 was given, for the tracking rows of the summary")
+    args = p.parse_args(argv)
+    sys.setswitchinterval(REALTIME_SWITCH_S)
+    try:
+        export_dir = pretrained_policy_dir(args.pretrained) if args.pretrained else Path(args.policy)
+        sim = UnitreeStandIn(import_sdk(), args.unitree_mujoco, export_dir, args.domain)
+    except ConfigError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda *_: sim.stop.set())
+    print(f"unitree_mujoco: {args.unitree_mujoco} on lo, domain {args.domain}; {'; '.join(sim.changes)}", flush=True)
+    summary = sim.run(args.seconds, args.command)
+    print(summary.table(internals=False) if summary.cmd else "no lowcmd: nothing to summarize", flush=True)
+    print(f"base height, highest: {sim.highest:.3f} m", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
