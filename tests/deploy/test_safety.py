@@ -31,7 +31,7 @@ def test_all_well_keeps_torque_mode():
 @pytest.mark.parametrize("kwargs, words", [
     ({"age_s": 0.025}, "stale lowstate (25 ms old"),
     ({"state": reading(q=(-0.5, 0.8))}, "joint FL_calf_joint at -0.50 rad, past its mechanical range"),
-    ({"state": reading(q=(-1.5, 3.7))}, "joint FL_thigh_joint at 3.70 rad, past its mechanical range"),
+    ({"state": reading(q=(-1.5, 3.9))}, "joint FL_thigh_joint at 3.90 rad, past its mechanical range"),
     ({"state": reading(quat=(np.cos(np.radians(35)), np.sin(np.radians(35)), 0.0, 0.0))}, "base tilted 70 deg"),
 ])
 def test_each_trigger_latches_damping_mode_with_its_reason(kwargs, words):
@@ -42,8 +42,8 @@ def test_each_trigger_latches_damping_mode_with_its_reason(kwargs, words):
 
 
 def test_a_joint_a_little_past_its_mechanical_stop_is_tolerated():
-    # a stop yields under load: MuJoCo's stiff limits let a calf 0.08 rad past it
-    assert SafetyLayer(SafetyCfg(mechanical_margin=0.15), SPEC).check(reading(q=(-0.74, 1.0)), 0.0, 1.0) is None
+    # a stop yields under load: Unitree's simulator let a calf 0.24 rad past it
+    assert SafetyLayer(SafetyCfg(mechanical_margin=0.15), SPEC).check(reading(q=(-0.62, 1.0)), 0.0, 1.0) is None
 
 
 def test_a_joint_past_its_trained_range_warns_once_and_keeps_torque_mode():
