@@ -43,7 +43,7 @@ def test_each_trigger_latches_damping_mode_with_its_reason(kwargs, words):
 
 def test_a_joint_a_little_past_its_mechanical_stop_is_tolerated():
     # a stop yields under load: Unitree's simulator let a calf 0.24 rad past it
-    assert SafetyLayer(SafetyCfg(mechanical_margin=0.15), SPEC).check(reading(q=(-0.62, 1.0)), 0.0, 1.0) is None
+    assert SafetyLayer(SafetyCfg(mechanical_margin=0.3), SPEC).check(reading(q=(-0.62, 1.0)), 0.0, 1.0) is None
 
 
 def test_a_joint_past_its_trained_range_warns_once_and_keeps_torque_mode():
