@@ -114,7 +114,7 @@ class Phase(Observer):
 def run_batch(scenario, env, policy, conditions: list[dict], trials: int, seed: int) -> list[ConditionResult]:
     """One batch of robots (`trials` per condition) through settle and phase."""
     n = env.num_envs
-    merged = {f"{key}_per_robot": np.repeat([c[key] for c in conditions], trials)
+    merged = {f"{key}_per_robot": np.repeat(np.asarray([c[key] for c in conditions]), trials, axis=0)
               for key in conditions[0] if key not in ("label", "overrides")}
     scenario.setup(env, merged, np.random.default_rng(seed))
     falls, phase = Falls(env), Phase(scenario, env)

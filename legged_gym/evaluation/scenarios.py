@@ -11,11 +11,13 @@ same disturbance. Forces go through MuJoCo's `xfrc_applied` (world frame, at
 the body's centre of mass); torque bounds through the actuator's own clamp.
 """
 
+import itertools
 from dataclasses import dataclass
 
 import numpy as np
 import torch
 
+from legged_gym.envs.base.legged_robot_config import JointDynamicsCfg
 from legged_gym.evaluation.conditions import NOMINAL, latency_overrides
 from legged_gym.robots import go2
 
@@ -325,11 +327,41 @@ class Latency(Scenario):
         return ("vx_err_last_8s", float(self._scored_vx_err(record).mean()))
 
 
+@dataclass
+class JointDynamics(Latency):
+    """Walking at 0.5 and 1.0 m/s on the nominal robot with the joints of each corner of the joint-model range
+    training randomizes over (`domain_rand.joint_dynamics`: damping, friction loss, armature, motor strength),
+    its middle, Unitree's own model and Unitree's with damping 2 N m s/rad, each with and without 15 ms of
+    actuation latency; success: no fall and mean |vx - cmd| <= 0.2 m/s over the last 8 s."""
+    name = "joint_dynamics"
+    latencies_ms: tuple[float, ...] = (0, 15)
+
+    def joint_models(self) -> dict:
+        """label -> (damping, friction loss, armature, motor strength)."""
+        jd = JointDynamicsCfg()
+        ranges = (jd.damping_range, jd.friction_range, jd.armature_range, jd.motor_strength_range)
+        models = {"corner " + "/".join(f"{v:g}" for v in corner): corner for corner in itertools.product(*ranges)}
+        models["middle"] = tuple(sum(r) / 2 for r in ranges)
+        unitree = (go2.UNITREE_JOINT["damping"], go2.UNITREE_JOINT["frictionloss"], go2.UNITREE_JOINT["armature"], 1.0)
+        models["unitree"] = unitree
+        models["unitree, damping 2"] = (2.0, *unitree[1:])
+        return models
+
+    def conditions(self):
+        return [{"label": f"{ms:g} ms vx={vx} {label}", "vx": vx, "joints": joints,
+                 "overrides": [*NOMINAL, *latency_overrides(ms)]}
+                for ms in self.latencies_ms for label, joints in self.joint_models().items() for vx in self.speeds]
+
+    def setup(self, env, condition, rng):
+        super().setup(env, condition, rng)
+        env.sim.set_joint_dynamics(np.arange(env.num_envs), np.asarray(condition["joints_per_robot"], dtype=np.float64))
+
+
 def _yaw(env) -> np.ndarray:
     w, x, y, z = env.base_quat.double().numpy().T
     return np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
 
 
 SCENARIOS = {s.name: s for s in (SingleLegFailure, SidePush, VerticalStomp, SoftTerrain, Tunnel, Slippery, LegSweep,
-                                  Payload, OodSpeed, Latency)}
-PAPER_SCENARIOS = tuple(name for name in SCENARIOS if name != "latency")  # the paper's own experiments
+                                  Payload, OodSpeed, Latency, JointDynamics)}
+PAPER_SCENARIOS = tuple(name for name in SCENARIOS if name not in ("latency", "joint_dynamics"))  # the paper's own

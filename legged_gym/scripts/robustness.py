@@ -5,7 +5,9 @@
 
 Scenarios (legged_gym/evaluation/scenarios.py), in this order: single_leg_failure,
 side_push, vertical_stomp, soft_terrain, tunnel, slippery, leg_sweep, payload,
-ood_speed, latency (0-30 ms of actuation latency on the nominal robot).
+ood_speed, latency (0-30 ms of actuation latency on the nominal robot), joint_dynamics
+(the corners of the randomized joint model, Unitree's, at 0 and 15 ms). `--latency_ms 15`
+runs every other scenario with every robot's actuation 15 ms late.
 `--set sim.solver_iterations=50 --set sim.ls_iterations=50` reruns them at a
 converged solver setting (the default is the MJCF's 4 and 8). Robots start
 standing on flat ground at deployment conditions and settle 2 s; success is no
@@ -20,6 +22,7 @@ from pathlib import Path
 from legged_gym import LEGGED_GYM_ROOT_DIR
 from legged_gym.deploy.spec import load_spec
 from legged_gym.evaluation import figures
+from legged_gym.evaluation.conditions import latency_overrides
 from legged_gym.evaluation.policies import EnvSettings, PolicySource, add_policy_args, load
 from legged_gym.evaluation.report import write_report
 from legged_gym.evaluation.robustness import run_scenario, solver_settings, summary_line, table
@@ -39,6 +42,9 @@ def parse_args(argv=None):
     p.add_argument("--trials", type=int, default=32, help="robots per scenario condition")
     p.add_argument("--all", action="store_true", help="every shipped policy; writes docs/robustness.md")
     p.add_argument("--report", default=str(REPORT), help="where --all writes its table")
+    p.add_argument("--latency_ms", type=float, default=0.0,
+                   help="every robot's actuation this many ms late in every scenario (the latency and joint_dynamics "
+                        "scenarios keep their own); a multiple of the 5 ms substep")
     return p.parse_args(argv)
 
 
@@ -56,8 +62,10 @@ def run_policy(args, source: PolicySource, names: list[str]) -> tuple[dict, str]
     """Every scenario's results, and the solver settings they ran at."""
     made = []
 
-    def make(num_envs, overrides):
-        made.append(load(source, EnvSettings.from_args(args, num_envs=num_envs), overrides)[:2])
+    late = latency_overrides(args.latency_ms)
+
+    def make(num_envs, overrides):  # a scenario's own latency comes after, and wins
+        made.append(load(source, EnvSettings.from_args(args, num_envs=num_envs), [*late, *overrides])[:2])
         return made[-1]
 
     results = {}

@@ -182,7 +182,7 @@ class BatchSim:
 
     def set_joint_dynamics(self, ids: np.ndarray, dynamics: np.ndarray) -> None:
         """Simulations `ids` get (len(ids), 4) [damping, friction loss, armature, motor strength] on every motor
-        joint. Armature and gear feed mj_setConst, which then runs for those simulations; call before `reset`."""
+        joint. Armature and gear feed mj_setConst, which then runs for those simulations (their state stays)."""
         if not len(ids):
             return
         rows = np.asarray(ids)[:, None]
