@@ -8,7 +8,7 @@ import torch
 from legged_gym.envs import task_registry
 from legged_gym.evaluation.robustness import STANDING, run_scenario, summary_line
 from legged_gym.evaluation.policies import EnvSettings, PolicySource, load_exported
-from legged_gym.evaluation.scenarios import (SCENARIOS, Latency, OodSpeed, Payload, SidePush, SingleLegFailure,
+from legged_gym.evaluation.scenarios import (SCENARIOS, JointDynamics, Latency, OodSpeed, Payload, SidePush, SingleLegFailure,
                                              Slippery, SoftTerrain, Tunnel, VerticalStomp, robot_mass)
 from legged_gym.utils.runs import pretrained_policy_dir
 
@@ -20,7 +20,7 @@ def make_env(*overrides, num_envs=4, task="go2_sata"):
 
 
 def merged(scenario, conditions, trials):
-    return {f"{k}_per_robot": np.repeat([c[k] for c in conditions], trials)
+    return {f"{k}_per_robot": np.repeat(np.asarray([c[k] for c in conditions]), trials, axis=0)
             for k in conditions[0] if k not in ("label", "overrides")}
 
 
@@ -221,3 +221,38 @@ def test_a_robot_launched_or_below_the_floor_counts_as_blown_up():
     env.sim.qvel[1, 0] = 25.0
     env.base_height[2] = -0.5
     assert blown_up(env).tolist() == [False, True, True]
+
+
+def test_joint_dynamics_gives_each_condition_its_joint_model_and_latency():
+    scenario = JointDynamics()
+    conditions = scenario.conditions()
+    labels = [c["label"] for c in conditions]
+    assert len(conditions) == 2 * 19 * 2 and "0 ms vx=1.0 unitree, damping 2" in labels  # 16 corners, 3 more
+    assert "15 ms vx=0.5 corner 2.5/0.3/0.02/1.1" in labels
+    picked = [c for c in conditions if c["label"] in ("15 ms vx=0.5 corner 0.01/0/0.005/0.9",
+                                                      "15 ms vx=1.0 unitree, damping 2")]
+    env = make_env(*picked[0]["overrides"], num_envs=4)
+    scenario.setup(env, merged(scenario, picked, 2), np.random.default_rng(0))
+    damping = env.sim.batch.expand("dof_damping")[:, env.sim.dof_adr]
+    assert np.allclose(damping[:2], 0.01) and np.allclose(damping[2:], 2.0)
+    assert np.allclose(env.sim.batch.expand("dof_frictionloss")[2:, env.sim.dof_adr], 0.2)
+    assert np.allclose(env.sim.batch.expand("actuator_gear")[:2, :, 0], 0.9)
+    assert env.actuator.delay.delay.tolist() == [3] * 4 and scenario.vx.tolist() == [0.5, 0.5, 1.0, 1.0]
+
+
+def test_robustness_latency_ms_makes_every_scenario_late_but_the_latency_ones_keep_theirs(monkeypatch):
+    from legged_gym.scripts import robustness
+    seen = []
+    real_load = robustness.load
+
+    def spy(source, settings, overrides):
+        env, policy, path = real_load(source, settings, overrides)
+        seen.append(env.actuator.delay.delay.unique().tolist())
+        return env, policy, path
+    monkeypatch.setattr(robustness, "load", spy)
+    monkeypatch.setattr(robustness, "SCENARIOS", {name: quick(cls) for name, cls in SCENARIOS.items()})
+    argv = ["--task", "go2_sata", "--pretrained", "--scenarios", "payload,latency", "--trials", "1",
+            "--sim_threads", "1", "--latency_ms", "15"]
+    assert robustness.main(argv) == 0
+    assert seen[0] == [3] and [0] in seen[1:] and [6] in seen[1:]  # payload 15 ms; latency's 0 and 30 ms
+    assert robustness.main([*argv[:-1], "7"]) == 2  # not a whole number of 5 ms substeps
