@@ -9,8 +9,10 @@ the solver converged rather than fast. The robot starts from the scene's `start`
 scene's IMU (orientation, gyroscope, accelerometer) and joint encoders.
 """
 
+import time
 from collections import deque
 from pathlib import Path
+from typing import Optional
 
 import mujoco
 import numpy as np
@@ -18,6 +20,7 @@ import numpy as np
 from legged_gym.deploy.actuators import MotorCommand
 from legged_gym.deploy.controller import Controller
 from legged_gym.deploy.observation import RobotState, body_frame, projected_gravity
+from legged_gym.deploy.remote import Keyboard, StickCommand, command_ranges, decode
 from legged_gym.metrics.falls import FallDetector
 from legged_gym.metrics.summary import Summary
 from legged_gym.robots import go2
@@ -75,9 +78,38 @@ def foot_forces(model: mujoco.MjModel, data: mujoco.MjData, feet) -> np.ndarray:
     return forces
 
 
-def rollout(export_dir: Path, command, seconds: float, latency_substeps: int = 0, world: str = "training") -> Summary:
+class KeyboardViewer:
+    """MuJoCo's passive viewer on a rollout, in real time; its keys are the Go2's remote (`remote.Keyboard`, the
+    stand-in's keys): the sticks steer within the trained ranges, x (L2 + select) ends the rollout."""
+
+    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, spec: dict, policy_dt: float):
+        import mujoco.viewer
+        self.keyboard, self.sticks = Keyboard(), StickCommand(command_ranges(spec), policy_dt)
+        self.handle = mujoco.viewer.launch_passive(model, data, key_callback=self.on_key)
+        self.policy_dt, self.t0, self.steps = policy_dt, time.monotonic(), 0
+
+    def on_key(self, key: int) -> None:  # GLFW key codes: letters upper case, as ASCII
+        if 32 <= key < 127:
+            self.keyboard.press(chr(key), time.monotonic())
+
+    def command(self) -> Optional[np.ndarray]:
+        """This policy step's command; None once the end combination came or the window closed."""
+        reading = decode(self.keyboard.remote_bytes(time.monotonic()))
+        if reading.pressed("end") or not self.handle.is_running():
+            return None
+        return self.sticks.update(reading)
+
+    def sync(self) -> None:
+        self.handle.sync()
+        self.steps += 1
+        time.sleep(max(0.0, self.t0 + self.steps * self.policy_dt - time.monotonic()))
+
+
+def rollout(export_dir: Path, command, seconds: float, latency_substeps: int = 0, world: str = "training",
+            viewer: bool = False) -> Summary:
     """`latency_substeps`: each motor command reaches the motors this many physics substeps after the state it
-    was computed from (0: at once, as in training); the motors apply it with their qdot of that moment."""
+    was computed from (0: at once, as in training); the motors apply it with their qdot of that moment.
+    `viewer`: MuJoCo's viewer, the keyboard steering instead of `command` (`KeyboardViewer`)."""
     controller = Controller(export_dir)
     spec = controller.spec
     model = load_world(export_dir, spec, world)
@@ -92,8 +124,11 @@ def rollout(export_dir: Path, command, seconds: float, latency_substeps: int = 0
     falls, policy_dt = FallDetector(1), controller.sim_dt * controller.substeps
     nothing = MotorCommand(np.zeros(len(qadr)), np.zeros(len(qadr)))
     in_flight, bound = deque([nothing] * latency_substeps), np.asarray(spec["actuator"]["torque_bound"])
+    keys = KeyboardViewer(model, data, spec, policy_dt) if viewer else None
     for _ in range(int(round(seconds * f))):
         v = body_frame(data.qpos[3:7], data.qvel[0:3])
+        if keys is not None and (cmd := keys.command()) is None:
+            break
         controller.act(read_sensors(model, data, qadr, dadr), cmd)
         for _ in range(controller.substeps):
             in_flight.append(controller.motor_command(data.qpos[qadr], data.qvel[dadr]))
@@ -104,4 +139,9 @@ def rollout(export_dir: Path, command, seconds: float, latency_substeps: int = 0
         vel = np.array([v[0], v[1], data.qvel[5]])
         tau, zeta = controller.actuator.tau, controller.actuator.zeta
         summary.add(cmd[None], vel[None], tau[None], zeta[None], [np.linalg.norm(controller.velocity_estimate - v)])
+        if keys is not None:
+            keys.sync()
+    if keys is not None:
+        keys.handle.close()
+        summary.seconds = len(summary.cmd) * policy_dt
     return summary

@@ -77,3 +77,35 @@ def test_keyboard_keys_move_sticks_in_quarters_and_hold_a_combination_briefly():
     assert reading.pressed("damping") and not decode(keyboard.remote_bytes(1.0 + Keyboard.HOLD_S + 0.01)).buttons
     keyboard.press(" ", 2.0)
     assert decode(keyboard.remote_bytes(2.0)).sticks == dict.fromkeys(("lx", "rx", "ry", "ly"), 0.0)
+
+
+def test_deploy_mujocos_viewer_keys_steer_the_rollout_and_x_ends_it(monkeypatch):
+    import mujoco.viewer
+
+    from legged_gym.deploy import sim2sim
+    from legged_gym.utils.runs import pretrained_policy_dir
+
+    class Window:  # the viewer, without a display: each sync presses the next key of the script
+        def __init__(self, script):
+            self.script, self.syncs, self.on_key = script, 0, None
+
+        def is_running(self):
+            return True
+
+        def sync(self):
+            self.syncs += 1
+            if self.syncs in self.script:
+                self.on_key(ord(self.script[self.syncs]))
+
+        def close(self):
+            pass
+
+    window = Window({1: "W", 2: "W", 3: "W", 400: "X"})  # three quarters forward (1 m/s), then end
+
+    def launch(model, data, key_callback):
+        window.on_key = key_callback
+        return window
+    monkeypatch.setattr(mujoco.viewer, "launch_passive", launch)
+    monkeypatch.setattr(sim2sim.time, "sleep", lambda s: None)
+    summary = sim2sim.rollout(pretrained_policy_dir("go2_sata_robot"), [0.0, 0.0, 0.0], 10.0, viewer=True)
+    assert len(summary.cmd) == 400 and summary.cmd[-1][0, 0] == pytest.approx((0.75 - 0.1) / 0.9 * 1.5)
