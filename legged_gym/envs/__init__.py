@@ -79,15 +79,16 @@ class Go2SataRobotCfg(Go2SataLatencyCfg):
     Hill stage on the motor drivers (`actuator.hill_on_motor`: the torque request and its damping gain are
     late, the damping meets the joint velocity of the moment, docs/latency.md); the Go2's mechanical joint
     stops, SATA's ranges kept as the trained range (soft-limit penalty, and an episode ends 0.15 rad / G^2 past
-    them: no such end while the capacity is small, 0.15 rad at full capacity); and randomized joints (damping,
-    friction loss, armature, motor strength)."""
+    them: no such end while the capacity is small, 0.15 rad at full capacity); randomized joints (damping,
+    friction loss, armature, motor strength); and ground friction from 0.4 (Unitree's simulator gives the
+    Go2's feet 0.4; the paper's range starts at 0.5)."""
     actuator: BiomechanicalActuatorCfg = field(default_factory=lambda: BiomechanicalActuatorCfg(hill_on_motor=True))
     latency: LatencyCfg = field(default_factory=lambda: LatencyCfg(substeps=(0, 5),
                                                                    ramp_steps=ROBOT_LATENCY_RAMP_STEPS))
     asset: AssetCfg = field(default_factory=lambda: AssetCfg(mechanical_stops=True, termination_margin=0.15,
                                                              termination_margin_grows=True))
     domain_rand: DomainRandCfg = field(default_factory=lambda: DomainRandCfg(
-        joint_dynamics=JointDynamicsCfg(randomize=True)))
+        friction_range=(0.4, 1.25), joint_dynamics=JointDynamicsCfg(randomize=True)))
 
 
 @dataclass
