@@ -2,12 +2,14 @@
 them; and the wire details (the SDK's motor order, the CRC the robot checks)."""
 
 import ctypes
+import os
 import re
 import signal
 import subprocess
 import sys
 import time
 import types
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -249,6 +251,15 @@ def test_dds_a_run_log_cut_by_sigkill_opens_with_all_but_its_last_second(dds, tm
     log = read_run_log(tmp_path / "cut.mcap")
     assert not log.complete and log.metadata["task"] == "go2_sata_robot"
     assert 0 <= sent - len(log.ticks) <= 200 * FLUSH_S + 50, (sent, len(log.ticks))  # 200 ticks a second
+
+
+def test_dds_unitree_mujoco_stands_the_robot_policy_up_with_no_trigger_and_it_walks(dds):
+    checkout = os.environ.get("UNITREE_MUJOCO")
+    if not checkout:
+        pytest.skip("set UNITREE_MUJOCO to a unitreerobotics/unitree_mujoco checkout to rehearse against it")
+    run = rehearse(POLICY, [1.0, 0.0, 0.0], 6.0, unitree_mujoco=Path(checkout))  # real time: nothing else running
+    assert "no trigger" in run.deploy_out, run.deploy_out + run.sim_out
+    assert run.figure("achieved")[0] >= 0.5 and run.falls == 0, run.sim_out
 
 
 def test_rehearsal_puts_the_stand_in_and_the_controller_on_different_cores():
