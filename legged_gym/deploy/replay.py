@@ -47,7 +47,7 @@ def simulate(log: RunLog, export_dir: Path, world: str = "robot") -> dict:
     first = log.ticks[0]
     data.qpos[:] = start_qpos(model, names, np.asarray(first["q"]), first["quat"])
     mujoco.mj_forward(model, data)
-    loop = Loop(controller, None, SafetyLayer(SafetyCfg(), spec), None, None, lockstep=True)
+    loop = Loop(controller, None, SafetyLayer(SafetyCfg(), spec), None, lockstep=True)
     feet, bound = [model.body(f"{leg}_foot").id for leg in SDK_LEGS], np.asarray(spec["actuator"]["torque_bound"])
     out = {k: [] for k in ("mode", "command", "velocity_estimate", "gyro", "tau_est", "dq", "quat", "foot_force")}
     for tick in log.ticks:

@@ -117,9 +117,9 @@ class Pacer:
 class Loop:
     """One run's state: the mode (waiting, policy, damping, ending), the policy's start, what was logged."""
 
-    def __init__(self, controller: Controller, link: Go2Link, safety: SafetyLayer, source: CommandSource,
+    def __init__(self, controller: Controller, link: Optional[Go2Link], safety: SafetyLayer,
                  log: Optional[RunLogWriter], lockstep: bool):
-        self.controller, self.link, self.safety, self.source, self.log = controller, link, safety, source, log
+        self.controller, self.link, self.safety, self.log = controller, link, safety, log
         self.result = LoopResult(LoopTiming(controller.sim_dt), lockstep=lockstep)
         spec = controller.spec
         self.stands_up = spec["start"]["pose"] == "standing" and spec["actuator"]["type"] == "pd"
@@ -194,7 +194,7 @@ def run(controller: Controller, link: Go2Link, safety: SafetyLayer, source: Comm
     keep a last torque. Before the policy starts (the remote's start combination; at once with a fixed command)
     the motors are in damping mode. `lockstep`: paced by the stand-in's lowstate instead of the wall clock
     (`Pacer`). `log`: every tick and event written to it."""
-    loop = Loop(controller, link, safety, source, log, lockstep)
+    loop = Loop(controller, link, safety, log, lockstep)
     link.wait_for_state(2.0)
     pacer, zeros = Pacer(link, controller.sim_dt, lockstep), np.zeros(len(link.motors))
     while True:
