@@ -94,6 +94,9 @@ def load_exported(source: PolicySource, settings: EnvSettings = EnvSettings(), e
     policy = ExportedPolicy(source.export)
     task = policy.spec["task"] or source.task
     env_cfg, train_cfg = task_registry.get_env_cfg(task), task_registry.get_train_cfg(task)
+    trained = Path(source.export) / "training" / "env.yaml"  # a shipped policy's run: the world it was trained in,
+    if trained.is_file():  # where its task's config has moved on since (go2_sata_robot's did)
+        load_yaml(env_cfg, trained)
     env_cfg.latency.trained = tuple(policy.spec["control"]["latency"]["trained_substeps"])
     if policy.spec["actuator"]["type"] == "biomechanical":  # where its Hill stage ran when it was exported
         env_cfg.actuator.hill_on_motor = policy.spec["actuator"].get("hill_on_motor", False)
