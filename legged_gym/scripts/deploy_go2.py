@@ -53,9 +53,8 @@ from legged_gym.deploy.safety import SafetyCfg, SafetyLayer
 from legged_gym.deploy.unitree import Go2Link, import_sdk, release_sport_mode
 from legged_gym.utils.cli import parse_command
 from legged_gym.utils.errors import ConfigError
-from legged_gym.utils.runs import LOG_ROOT, pretrained_policy_dir
+from legged_gym.utils.runs import LOG_ROOT, ROBOT_POLICY, pretrained_policy_dir
 
-ROBOT_READY = "go2_sata_robot"
 SCRIPTED_SECONDS = 60.0
 RUN_LOG_DIR = LOG_ROOT / "runs"
 
@@ -64,8 +63,8 @@ def parse_args(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     source = p.add_mutually_exclusive_group(required=True)
     source.add_argument("--policy", help="an exported policy folder (with deploy.json)")
-    source.add_argument("--pretrained", metavar="TASK", nargs="?", const=ROBOT_READY,
-                        help=f"the policy shipped for TASK in resources/policies/ (default {ROBOT_READY}, trained "
+    source.add_argument("--pretrained", metavar="TASK", nargs="?", const=ROBOT_POLICY,
+                        help=f"the policy shipped for TASK in resources/policies/ (default {ROBOT_POLICY}, trained "
                              "for a real Go2's actuation latency)")
     p.add_argument("--net", required=True, help="network interface to the robot (lo: go2_dds_sim.py)")
     p.add_argument("--domain", type=int, default=0, help="DDS domain id (default 0, the robot's)")

@@ -37,14 +37,15 @@ from legged_gym.deploy.sim2sim import WORLDS
 from legged_gym.deploy.unitree import import_sdk
 from legged_gym.utils.cli import parse_command
 from legged_gym.utils.errors import ConfigError
-from legged_gym.utils.runs import pretrained_policy_dir
+from legged_gym.utils.runs import ROBOT_POLICY, pretrained_policy_dir
 
 
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     source = p.add_mutually_exclusive_group(required=True)
     source.add_argument("--policy", help="an exported policy folder: its scene.xml and start keyframe")
-    source.add_argument("--pretrained", metavar="TASK", help="the policy shipped for TASK in resources/policies/")
+    source.add_argument("--pretrained", metavar="TASK", nargs="?", const=ROBOT_POLICY,
+                        help=f"the policy shipped for TASK in resources/policies/ (default {ROBOT_POLICY})")
     p.add_argument("--domain", type=int, default=0, help="DDS domain id (default 0)")
     p.add_argument("--seconds", type=float, default=60.0, help="how long to run (simulated seconds in lockstep)")
     p.add_argument("--command", type=parse_command, default=[0.0, 0.0, 0.0],

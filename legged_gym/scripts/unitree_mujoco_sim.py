@@ -23,7 +23,7 @@ from legged_gym.deploy.unitree import import_sdk
 from legged_gym.deploy.unitree_sim import UnitreeStandIn
 from legged_gym.utils.cli import parse_command
 from legged_gym.utils.errors import ConfigError
-from legged_gym.utils.runs import pretrained_policy_dir
+from legged_gym.utils.runs import ROBOT_POLICY, pretrained_policy_dir
 
 
 def main(argv=None) -> int:
@@ -31,7 +31,7 @@ def main(argv=None) -> int:
     p.add_argument("--unitree_mujoco", type=Path, required=True, help="your unitree_mujoco checkout")
     source = p.add_mutually_exclusive_group(required=True)
     source.add_argument("--policy", help="an exported policy folder: its default (lying) pose")
-    source.add_argument("--pretrained", metavar="TASK", nargs="?", const="go2_sata_robot")
+    source.add_argument("--pretrained", metavar="TASK", nargs="?", const=ROBOT_POLICY)
     p.add_argument("--domain", type=int, default=1, help="DDS domain id (default 1, unitree_mujoco's)")
     p.add_argument("--seconds", type=float, default=60.0)
     p.add_argument("--command", type=parse_command, default=[0.0, 0.0, 0.0],

@@ -16,6 +16,7 @@ from legged_gym.utils.errors import ConfigError
 _MODEL = re.compile(r"model_(\d+)\.pt$")
 PRETRAINED_ROOT = Path(LEGGED_GYM_ROOT_DIR) / "resources" / "policies"
 LOG_ROOT = Path(LEGGED_GYM_ROOT_DIR) / "logs"  # where train.py writes runs by default
+ROBOT_POLICY = "go2_sata_robot"  # the shipped policy for a real Go2: the robot side's --pretrained
 
 
 def new_run_dir(root: Path, experiment: str, run_name: str) -> Path:
