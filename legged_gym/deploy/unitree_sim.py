@@ -18,6 +18,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from legged_gym.deploy.dds_sim import is_damping
 from legged_gym.deploy.export import start_qpos
 from legged_gym.deploy.observation import body_frame, projected_gravity
 from legged_gym.deploy.spec import load_spec
@@ -77,11 +78,17 @@ class UnitreeStandIn:
         mujoco.mj_forward(self.model, self.data)
         sdk.channel.ChannelFactoryInitialize(domain, "lo")
         self.bridge = load_bridge(checkout)(self.model, self.data)
+        self.torque_mode = False  # the newest lowcmd is in torque mode (not damping): what the summary records
+        self._sub = sdk.channel.ChannelSubscriber("rt/lowcmd", sdk.LowCmd_)  # beside the bridge's own
+        self._sub.Init(self._on_lowcmd, 10)
         self.stop = threading.Event()
-        self.highest = float("nan")  # [m] the base's highest, once the motors had a command
+        self.highest = float("nan")  # [m] the base's highest in torque mode
+
+    def _on_lowcmd(self, msg) -> None:
+        self.torque_mode = not is_damping(msg)
 
     def run(self, seconds: float, command) -> Summary:
-        """Real-time physics for `seconds`; the summary of the robot once the motors have a command."""
+        """Real-time physics for `seconds`; the summary of the robot while its lowcmd is in torque mode."""
         summary, falls, k, t0 = Summary(robots=1), FallDetector(1), 0, time.monotonic()
         self.highest = 0.0
         cmd = np.asarray(command, dtype=np.float64)[None]
@@ -89,7 +96,7 @@ class UnitreeStandIn:
             mujoco.mj_step(self.model, self.data)
             k += 1
             d = self.data
-            if np.any(d.ctrl != 0):  # the bridge has applied a lowcmd
+            if self.torque_mode:
                 v = body_frame(d.qpos[3:7], d.qvel[0:3])
                 falls.update(np.array([d.qpos[2]]), np.array([projected_gravity(d.qpos[3:7])[2] > 0]), DT)
                 summary.add(cmd, np.array([[v[0], v[1], d.qvel[5]]]), d.actuator_force[None].copy(),
