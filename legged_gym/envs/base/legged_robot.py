@@ -288,7 +288,8 @@ class LeggedRobot:
             return {}
         lo, hi = self.dof_limits.unbind(1)
         past = ((lo - self.dof_pos).clamp(min=0) + (self.dof_pos - hi).clamp(min=0)).amax(1)
-        return {"Metrics/past_trained_range_rad": past.mean().item(), "Metrics/past_trained_range_max_rad": past.max().item()}
+        return {"Metrics/past_trained_range_rad": past.mean().item(),
+                "Metrics/past_trained_range_max_rad": past.max().item()}
 
     def _update_commands_and_pushes(self) -> None:
         every = max(int(round(self.cfg.commands.resampling_time_s * self.growth.f_policy)), 1)
