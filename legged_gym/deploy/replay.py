@@ -117,7 +117,8 @@ def replay_table(log: RunLog, export_dir: Path, world: str = "robot") -> str:
     tilt = SafetyCfg().max_tilt_deg
     robot = side_figures(log_series(log), dt, qdot_limit, tilt)
     sim = side_figures(simulate(log, export_dir, world), dt, qdot_limit, tilt)
-    rows = [("vx tracking error [m/s] (estimator's vx)", "{vx_err:.3f}"), ("yaw tracking error [rad/s]", "{yaw_err:.3f}"),
+    rows = [("vx tracking error [m/s] (estimator's vx)", "{vx_err:.3f}"),
+            ("yaw tracking error [rad/s]", "{yaw_err:.3f}"),
             ("mean \\|tau\\| [N m]", "{tau_mean:.2f}"), ("peak \\|qdot\\| / Hill limit", "{qdot_ratio:.2f}"),
             ("tipped past the safety tilt", "{fell}")]
     lines = [f"replay of {log.metadata.get('argv', '?')} ({log.metadata.get('task', '?')}, "

@@ -22,7 +22,8 @@ from legged_gym.utils.errors import ConfigError
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("log", type=Path, help="a run log (.mcap)")
-    p.add_argument("--world", choices=WORLDS, default="robot", help="the simulation's world (default: the Go2 as built)")
+    p.add_argument("--world", choices=WORLDS, default="robot",
+                   help="the simulation's world (default: the Go2 as built)")
     p.add_argument("--policy", help="the export folder, if not the one the log names")
     args = p.parse_args(argv)
     try:
