@@ -23,6 +23,28 @@ LATENCY_FIGURES = (
 )
 
 
+TABLE_IV = ("side_push", "vertical_stomp", "soft_terrain", "tunnel", "single_leg_failure")
+
+
+def latency_key(name: str, ms: float) -> str:
+    """A scenario's results key at a global latency (robustness.py --latency_ms): the name alone at 0."""
+    return name if ms == 0 else f"{name}@{ms:g}ms"
+
+
+def table_iv_by_latency(per_policy: dict[str, dict[str, list[ConditionResult]]], names: list[str]) -> list[str]:
+    """The paper's Table IV scenarios (and single-leg failure) at each latency run, a column each."""
+    keys = [k for scenario in TABLE_IV for k in names if k == scenario or k.startswith(f"{scenario}@")]
+    if not any("@" in k for k in keys):
+        return []
+    lines = ["", "### Table IV and single-leg failure with every robot's actuation late", "",
+             "| policy | " + " | ".join(k if "@" in k else f"{k}@0ms" for k in keys) + " |",
+             "|---" * (len(keys) + 1) + "|"]
+    for policy, results in per_policy.items():
+        lines.append(f"| {policy} | " + " | ".join(f"{np.mean([r.success for r in results[k]]):.2f}" for k in keys)
+                     + " |")
+    return lines
+
+
 def success_table(per_policy: dict[str, dict[str, list[ConditionResult]]], names: list[str]) -> list[str]:
     lines = ["| policy | " + " | ".join(names) + " |", "|---" * (len(names) + 1) + "|"]
     for policy, results in per_policy.items():
@@ -55,7 +77,7 @@ def write_report(path: Path, per_policy: dict, solver: str, argv_line: str, seco
              f"Command: `{argv_line}`; run time {seconds / 60:.1f} min on this project's 2-core CPU machine; "
              f"MuJoCo {solver}.", "",
              "Success over all robots of a scenario, then its key figure (condition by condition) below.", "",
-             *success_table(per_policy, names)]
+             *success_table(per_policy, names), *table_iv_by_latency(per_policy, names)]
     if "latency" in names:
         lines += latency_tables(per_policy, trained_ms)
     for name, caption in (("single_leg_failure", "single-leg failure, one robot per policy"),

@@ -7,7 +7,8 @@ Scenarios (legged_gym/evaluation/scenarios.py), in this order: single_leg_failur
 side_push, vertical_stomp, soft_terrain, tunnel, slippery, leg_sweep, payload,
 ood_speed, latency (0-30 ms of actuation latency on the nominal robot), joint_dynamics
 (the corners of the randomized joint model, Unitree's, at 0 and 15 ms). `--latency_ms 15`
-runs every other scenario with every robot's actuation 15 ms late.
+runs every other scenario with every robot's actuation 15 ms late, `--latency_ms 0,15` at both (the
+report's Table IV block shows them side by side).
 `--set sim.solver_iterations=50 --set sim.ls_iterations=50` reruns them at a
 converged solver setting (the default is the MJCF's 4 and 8). Robots start
 standing on flat ground at deployment conditions and settle 2 s; success is no
@@ -24,7 +25,7 @@ from legged_gym.deploy.spec import load_spec
 from legged_gym.evaluation import figures
 from legged_gym.evaluation.conditions import latency_overrides
 from legged_gym.evaluation.policies import EnvSettings, PolicySource, add_policy_args, load
-from legged_gym.evaluation.report import write_report
+from legged_gym.evaluation.report import latency_key, write_report
 from legged_gym.evaluation.robustness import run_scenario, solver_settings, summary_line, table
 from legged_gym.evaluation.scenarios import SCENARIOS
 from legged_gym.utils import cli
@@ -32,6 +33,7 @@ from legged_gym.utils.errors import ConfigError
 from legged_gym.utils.runs import LOG_ROOT, PRETRAINED_ROOT
 
 REPORT = Path(LEGGED_GYM_ROOT_DIR) / "docs" / "robustness.md"
+OWN_LATENCY = ("latency", "joint_dynamics")  # scenarios that set the latency themselves: run at 0 only
 
 
 def parse_args(argv=None):
@@ -42,9 +44,10 @@ def parse_args(argv=None):
     p.add_argument("--trials", type=int, default=32, help="robots per scenario condition")
     p.add_argument("--all", action="store_true", help="every shipped policy; writes docs/robustness.md")
     p.add_argument("--report", default=str(REPORT), help="where --all writes its table")
-    p.add_argument("--latency_ms", type=float, default=0.0,
+    p.add_argument("--latency_ms", default="0",
                    help="every robot's actuation this many ms late in every scenario (the latency and joint_dynamics "
-                        "scenarios keep their own); a multiple of the 5 ms substep")
+                        "scenarios run at 0 only: they set their own); multiples of the 5 ms substep, comma-separated "
+                        "(0,15: each scenario at each, side by side in the report)")
     return p.parse_args(argv)
 
 
@@ -58,23 +61,29 @@ def selected(args) -> list[str]:
     return names
 
 
+def latencies(args) -> list[float]:
+    try:
+        values = [float(v) for v in str(args.latency_ms).split(",") if v.strip()]
+    except ValueError:
+        raise ConfigError(f"--latency_ms takes comma-separated milliseconds, e.g. 0,15; got '{args.latency_ms}'.") from None
+    for ms in values:
+        latency_overrides(ms)  # a clear error for one that is not a whole number of substeps
+    return values or [0.0]
+
+
 def run_policy(args, source: PolicySource, names: list[str]) -> tuple[dict, str]:
-    """Every scenario's results, and the solver settings they ran at."""
-    made = []
-
-    late = latency_overrides(args.latency_ms)
-
-    def make(num_envs, overrides):  # a scenario's own latency comes after, and wins
-        made.append(load(source, EnvSettings.from_args(args, num_envs=num_envs), [*late, *overrides])[:2])
-        return made[-1]
-
+    """Every scenario's results at every --latency_ms (keyed "<scenario>", or "<scenario>@15ms" for a latency
+    other than 0), and the solver settings they ran at."""
+    made, runs = [], [(name, ms) for ms in latencies(args) for name in names if ms == 0 or name not in OWN_LATENCY]
     results = {}
-    for i, name in enumerate(names, 1):
-        start = time.perf_counter()
-        scenario = SCENARIOS[name]()
-        results[name] = run_scenario(scenario, make, args.trials, args.seed)
-        rate = sum(r.success for r in results[name]) / len(results[name])
-        print(f"[{i}/{len(names)}] {name}: success {rate:.3f} ({time.perf_counter() - start:.0f} s)", flush=True)
+    for i, (name, ms) in enumerate(runs, 1):
+        def make(num_envs, overrides, late=latency_overrides(ms)):  # a scenario's own latency comes after, and wins
+            made.append(load(source, EnvSettings.from_args(args, num_envs=num_envs), [*late, *overrides])[:2])
+            return made[-1]
+        start, key = time.perf_counter(), latency_key(name, ms)
+        results[key] = run_scenario(SCENARIOS[name](), make, args.trials, args.seed)
+        rate = sum(r.success for r in results[key]) / len(results[key])
+        print(f"[{i}/{len(runs)}] {key}: success {rate:.3f} ({time.perf_counter() - start:.0f} s)", flush=True)
     return results, solver_settings(made[-1][0])
 
 
@@ -107,9 +116,10 @@ def main(argv=None) -> int:
     write_report(report, per_policy, solver, "python legged_gym/scripts/robustness.py " + " ".join(argv or sys.argv[1:]),
                  time.perf_counter() - start, trained_ms)
     joint_names = load_spec(folder)["joint_names"]
-    if "single_leg_failure" in names:
+    ran = set(next(iter(per_policy.values())))
+    if "single_leg_failure" in ran:
         figures.single_leg_failure(per_policy, report.with_name("robustness_single_leg_failure.png"), joint_names)
-    if "side_push" in names:
+    if "side_push" in ran:
         figures.push_success(per_policy, report.with_name("robustness_side_push.png"))
     print(f"Report: {report} (figures beside it)")
     return 0

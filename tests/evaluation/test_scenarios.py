@@ -240,7 +240,7 @@ def test_joint_dynamics_gives_each_condition_its_joint_model_and_latency():
     assert env.actuator.delay.delay.tolist() == [3] * 4 and scenario.vx.tolist() == [0.5, 0.5, 1.0, 1.0]
 
 
-def test_robustness_latency_ms_makes_every_scenario_late_but_the_latency_ones_keep_theirs(monkeypatch):
+def test_robustness_latency_ms_makes_every_scenario_late_but_the_latency_ones_keep_theirs(monkeypatch, capsys):
     from legged_gym.scripts import robustness
     seen = []
     real_load = robustness.load
@@ -252,7 +252,21 @@ def test_robustness_latency_ms_makes_every_scenario_late_but_the_latency_ones_ke
     monkeypatch.setattr(robustness, "load", spy)
     monkeypatch.setattr(robustness, "SCENARIOS", {name: quick(cls) for name, cls in SCENARIOS.items()})
     argv = ["--task", "go2_sata", "--pretrained", "--scenarios", "payload,latency", "--trials", "1",
-            "--sim_threads", "1", "--latency_ms", "15"]
+            "--sim_threads", "1", "--latency_ms", "0,15"]
     assert robustness.main(argv) == 0
-    assert seen[0] == [3] and [0] in seen[1:] and [6] in seen[1:]  # payload 15 ms; latency's 0 and 30 ms
+    assert seen[0] == [0] and [6] in seen[1:-1] and seen[-1] == [3]  # payload; latency's own 0-30 ms; payload 15 ms
+    out = capsys.readouterr().out.strip().splitlines()[-1]
+    assert out.startswith("robustness: payload=") and " payload@15ms=" in out and "latency@15ms" not in out
     assert robustness.main([*argv[:-1], "7"]) == 2  # not a whole number of 5 ms substeps
+
+
+def test_all_at_two_latencies_writes_table_iv_side_by_side(tmp_path, monkeypatch):
+    from legged_gym.scripts import robustness
+    report = tmp_path / "robustness.md"
+    monkeypatch.setattr(robustness, "SCENARIOS", {name: quick(cls) for name, cls in SCENARIOS.items()})
+    argv = ["--all", "--scenarios", "side_push,tunnel", "--trials", "1", "--sim_threads", "1", "--latency_ms",
+            "0,15", "--report", str(report)]
+    assert robustness.main(argv) == 0
+    text = report.read_text()
+    assert "| policy | side_push@0ms | side_push@15ms | tunnel@0ms | tunnel@15ms |" in text
+    assert "| go2_sata_robot | " in text and (tmp_path / "robustness_side_push.png").is_file()
