@@ -25,6 +25,7 @@ from legged_gym.deploy.robot_loop import Loop
 from legged_gym.deploy.run_log import RunLog
 from legged_gym.deploy.safety import SafetyCfg, SafetyLayer
 from legged_gym.deploy.sim2sim import foot_forces, load_world, read_sensors
+from legged_gym.deploy.spec import load_spec
 from legged_gym.deploy.unitree import SDK_LEGS
 from legged_gym.robots.go2 import QDOT_LIMIT
 from legged_gym.utils.errors import ConfigError
@@ -83,14 +84,14 @@ def side_figures(series: dict, dt: float, qdot_limit: np.ndarray, max_tilt_deg: 
     use = policy & (np.arange(len(policy)) >= start)
     if not use.any():
         raise ConfigError(f"the policy ran under {SKIP_S:g} s in this log: too short to compare (standing up).")
-    pick = lambda name: np.array([v for v, u in zip(series[name], use) if u and v is not None], dtype=np.float64)
-    cmd, est, gyro = pick("command"), series["velocity_estimate"], pick("gyro")
-    acted = np.array([e is not None for e in est]) & use
-    v = np.array([e for e, a in zip(est, acted) if a], dtype=np.float64)
+    def pick(name, mask=use):
+        return np.array([v for v, m in zip(series[name], mask) if m], dtype=np.float64)
+    acted = np.array([e is not None for e in series["velocity_estimate"]]) & use  # the policy's own ticks
+    v, cmd, gyro = pick("velocity_estimate", acted), pick("command"), pick("gyro")
     tilt = np.degrees(np.arccos(np.clip([-projected_gravity(q)[2] for q in pick("quat")], -1, 1)))
     feet = pick("foot_force") > CONTACT_N
-    cmd_at_act = np.array([c for c, a in zip(series["command"], acted) if a], dtype=np.float64)
-    return {"vx_err": np.abs(v[:, 0] - cmd_at_act[:, 0]).mean(), "yaw_err": np.abs(gyro[:, 2] - cmd[:, 2]).mean(),
+    return {"vx_err": np.abs(v[:, 0] - pick("command", acted)[:, 0]).mean(),
+            "yaw_err": np.abs(gyro[:, 2] - cmd[:, 2]).mean(),
             "tau_mean": np.abs(pick("tau_est")).mean(), "qdot_ratio": (np.abs(pick("dq")) / qdot_limit).max(),
             "fell": bool((tilt > max_tilt_deg).any()), "duty": feet.mean(0), "touchdowns": touchdown_rate(feet, dt),
             "has_feet": bool(pick("foot_force").any()), "seconds": use.sum() * dt}
@@ -111,9 +112,9 @@ def touchdown_rate(in_contact: np.ndarray, dt: float, min_air_s: float = MIN_AIR
 
 def replay_table(log: RunLog, export_dir: Path, world: str = "robot") -> str:
     """The markdown table: robot (the log) and simulation (its replay in `world`)."""
-    controller_spec = Controller(export_dir).spec
-    dt = controller_spec["control"]["sim_dt"]
-    qdot_limit = np.resize(controller_spec["actuator"].get("qdot_limit", QDOT_LIMIT), 12)  # per leg: hip, thigh, calf
+    spec = load_spec(export_dir)
+    dt = spec["control"]["sim_dt"]
+    qdot_limit = np.resize(spec["actuator"].get("qdot_limit", QDOT_LIMIT), 12)  # per leg: hip, thigh, calf
     tilt = SafetyCfg().max_tilt_deg
     robot = side_figures(log_series(log), dt, qdot_limit, tilt)
     sim = side_figures(simulate(log, export_dir, world), dt, qdot_limit, tilt)

@@ -286,10 +286,14 @@ class LeggedRobot:
         """With mechanical stops: how far past the trained range the joints are, the robots' largest [rad]."""
         if not self.cfg.asset.mechanical_stops:
             return {}
-        lo, hi = self.dof_limits.unbind(1)
-        past = ((lo - self.dof_pos).clamp(min=0) + (self.dof_pos - hi).clamp(min=0)).amax(1)
+        past = self._beyond(self.dof_limits).amax(1)
         return {"Metrics/past_trained_range_rad": past.mean().item(),
                 "Metrics/past_trained_range_max_rad": past.max().item()}
+
+    def _beyond(self, limits: torch.Tensor) -> torch.Tensor:
+        """(n, joints) how far [rad] each joint is outside `limits` (joints, 2); 0 inside."""
+        lo, hi = limits.unbind(1)
+        return (lo - self.dof_pos).clamp(min=0) + (self.dof_pos - hi).clamp(min=0)
 
     def _update_commands_and_pushes(self) -> None:
         every = max(int(round(self.cfg.commands.resampling_time_s * self.growth.f_policy)), 1)

@@ -110,8 +110,7 @@ class Go2Robot(LeggedRobot):
     # ----- quantities several tasks' rewards share ---------------------------------------------
     def _soft_limit_violation(self):
         """Summed distance [rad] of the joints beyond their soft limits."""
-        lo, hi = self.soft_dof_limits.unbind(1)
-        return ((lo - self.dof_pos).clamp(min=0) + (self.dof_pos - hi).clamp(min=0)).sum(1)
+        return self._beyond(self.soft_dof_limits).sum(1)
 
     def _joint_acceleration_sq(self):
         """Summed squared joint accelerations [rad^2/s^4] over the last policy step."""
