@@ -13,7 +13,8 @@ because it runs at the physics rate on joint states the policy does not see;
 `deploy.json` gives its equations and constants, with the joint order, default
 pose, the trained and the mechanical joint ranges, the joint model, observation
 layout and scales, and the control rates. `scene.xml` is the Go2 on flat ground
-with the joint stops it was trained with.
+with the joint stops it was trained with, its collision primitives drawn in place of the visual meshes
+(an export is one folder that loads anywhere, and ten shipped exports stay small).
 """
 
 import copy
@@ -27,7 +28,7 @@ from torch import nn
 
 from legged_gym.deploy.spec import FORMAT_VERSION, latency_entry, load_spec
 from legged_gym.envs.go2.observations import HISTORY_FRAME
-from legged_gym.sim.batch_sim import build_spec, set_joint_ranges
+from legged_gym.sim.batch_sim import build_spec, drop_visual_meshes, set_joint_ranges
 from legged_gym.sim.terrain import Terrain, TerrainCfg
 
 class DeployPolicy(nn.Module):
@@ -168,6 +169,7 @@ def export_policy(actor, env, out_dir: Path) -> Path:
 def write_deployment(env, out_dir: Path) -> None:
     """scene.xml (the Go2 on flat ground, the joint stops it was trained with, a `start` keyframe) and deploy.json."""
     scene = build_spec(env.cfg.asset.file, Terrain(TerrainCfg(mesh_type="plane"), None), env.cfg.sim.dt)
+    drop_visual_meshes(scene)  # the export's folder stays self-contained and small
     if not env.cfg.asset.mechanical_stops:
         set_joint_ranges(scene, env._joint_ranges(env.joint_names))
     qpos = start_qpos(scene.compile(), env.joint_names, env.default_dof_pos.numpy())

@@ -54,6 +54,20 @@ def add_ceiling(spec: mujoco.MjSpec, height: float, x_range: tuple[float, float]
 CEILING = "ceiling"
 
 
+def drop_visual_meshes(spec: mujoco.MjSpec) -> None:
+    """Replace the robot's visual meshes by its collision primitives, drawn: a scene that loads without the
+    mesh files. Neither touches the physics (visual geoms have no contact and no mass, and a geom's group
+    and colour only matter to the renderer)."""
+    for geom in [g for g in spec.geoms if g.type == mujoco.mjtGeom.mjGEOM_MESH and g.contype == 0 == g.conaffinity]:
+        spec.delete(geom)
+    for mesh in list(spec.meshes):
+        spec.delete(mesh)
+    spec.meshdir = ""
+    for geom in spec.geoms:
+        if geom.name.endswith("_collision"):
+            geom.group, geom.rgba = 2, [0.7, 0.72, 0.78, 1.0]
+
+
 def motor_joints(spec: mujoco.MjSpec) -> list[str]:
     """Names of the joints the motors drive, in motor order."""
     return [actuator.target for actuator in spec.actuators]

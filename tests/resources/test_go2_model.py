@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from legged_gym import LEGGED_GYM_ROOT_DIR
-from legged_gym.sim.batch_sim import build_spec, compile_spec
+from legged_gym.sim.batch_sim import build_spec, compile_spec, drop_visual_meshes
 from legged_gym.sim.terrain import Terrain, TerrainCfg
 
 MJCF = f"{LEGGED_GYM_ROOT_DIR}/resources/robots/go2/go2.xml"
@@ -70,3 +70,61 @@ def test_pd_held_standing_pose_stays_up_for_5s():
 def test_limp_robot_falls():
     data = _plane_sim((0.33, STAND), lambda d: np.zeros(12), 2.0)
     assert data.qpos[2] < 0.15
+
+
+def _visual_meshes(model):
+    return [g for g in range(model.ngeom) if model.geom_type[g] == mujoco.mjtGeom.mjGEOM_MESH]
+
+
+def test_visual_meshes_are_weightless_and_touch_nothing(model):
+    meshes = _visual_meshes(model)
+    assert len(meshes) == 5 + 4 * 7  # the base's five, and hip, thigh, calf (two each) and foot per leg
+    assert all(model.geom_contype[g] == 0 == model.geom_conaffinity[g] for g in meshes)
+    assert all(model.geom_group[g] == 2 for g in meshes)
+
+
+def test_each_collision_primitive_sits_inside_the_meshes_drawn_for_it(model):
+    """A mirrored or misplaced mesh moves away from the primitive it draws (the hip's cylinder is the
+    thigh motor, drawn with the thigh, so a body's meshes count with its children's)."""
+    data = mujoco.MjData(model)
+    for pose in (STAND, np.array([0.5, 0.2, -2.5, -0.5, 1.4, -1.0, 0.3, 2.0, -0.9, -0.2, 0.0, -2.6])):
+        data.qpos[:] = 0.0
+        data.qpos[2], data.qpos[3], data.qpos[7:] = 0.4, 1.0, pose
+        mujoco.mj_kinematics(model, data)
+        for geom in range(model.ngeom):
+            if model.geom_group[geom] != 3:
+                continue
+            body = model.geom_bodyid[geom]
+            drawn = [g for g in _visual_meshes(model) if model.geom_bodyid[g] in (body, *np.flatnonzero(model.body_parentid == body))]
+            points = np.vstack([_mesh_points(model, data, g) for g in drawn])
+            assert np.all(data.geom_xpos[geom] > points.min(0)) and np.all(data.geom_xpos[geom] < points.max(0)), model.geom(geom).name
+
+
+def _mesh_points(model, data, geom):
+    mesh = model.geom_dataid[geom]
+    verts = model.mesh_vert[model.mesh_vertadr[mesh]:model.mesh_vertadr[mesh] + model.mesh_vertnum[mesh]]
+    return verts @ data.geom_xmat[geom].reshape(3, 3).T + data.geom_xpos[geom]
+
+
+def test_visual_meshes_change_no_physics_bit():
+    """The same robot, pushed by the same torques over rough ground, with and without its meshes."""
+    terrain = Terrain(TerrainCfg(), np.random.default_rng(0))
+    with_meshes = compile_spec(build_spec(MJCF, terrain, 0.005), {})
+    spec = build_spec(MJCF, terrain, 0.005)
+    drop_visual_meshes(spec)
+    without = compile_spec(spec, {})
+    assert without.nmesh == 0 and with_meshes.nmesh == 16
+    rng = np.random.default_rng(1)
+    torques = rng.uniform(-1, 1, (600, 12)) * with_meshes.actuator_ctrlrange[:, 1]
+    runs = []
+    for model in (with_meshes, without):
+        data = mujoco.MjData(model)
+        data.qpos[2], data.qpos[7:] = 0.33, STAND
+        qpos = []
+        for tau in torques:
+            data.ctrl[:] = tau
+            mujoco.mj_step(model, data)
+            qpos.append(data.qpos.copy())
+        runs.append(np.array(qpos))
+    assert np.array_equal(runs[0], runs[1])
+    assert np.abs(runs[0][-1] - runs[0][0]).max() > 0.1  # it did move

@@ -1,9 +1,10 @@
-<!-- Unitree Go2, primitives only. Kinematics and inertials from Unitree's go2 URDF
+<!-- Unitree Go2: collision primitives, and Unitree's visual meshes (meshes/, BSD-3-Clause, simplified). Kinematics
+     and inertials from Unitree's go2 URDF
      (unitreerobotics/unitree_ros go2_description; legged_gym/unitree_rl_gym go2.urdf for the collision set).
      No floor and no contacts here: every collision geom has contype=conaffinity=0 and the task adds the
      terrain and explicit <pair>s at load time. -->
 <mujoco model="go2">
-  <compiler angle="radian" autolimits="true"/>
+  <compiler angle="radian" autolimits="true" meshdir="meshes"/>
 
   <option timestep="0.005" integrator="implicitfast" cone="pyramidal" impratio="1" iterations="4" ls_iterations="8">
     <flag island="disable"/>
@@ -38,21 +39,34 @@
       <default class="collision">
         <geom group="3" rgba="0.8 0.2 0.2 0.4"/>
       </default>
+      <!-- seen, never touched and weightless: the bodies' explicit inertials are the mass model -->
       <default class="visual">
-        <geom group="2"/>
+        <geom type="mesh" group="2"/>
       </default>
     </default>
   </default>
 
   <asset>
-    <material name="body" rgba="0.2 0.2 0.22 1"/>
-    <material name="head" rgba="0.35 0.35 0.38 1"/>
-    <material name="hip" rgba="0.55 0.55 0.58 1"/>
-    <material name="thigh_left" rgba="1.0 0.55 0.1 1"/>
-    <material name="calf_left" rgba="0.85 0.4 0.05 1"/>
-    <material name="thigh_right" rgba="0.15 0.6 0.9 1"/>
-    <material name="calf_right" rgba="0.1 0.45 0.75 1"/>
-    <material name="foot" rgba="0.05 0.05 0.05 1"/>
+    <material name="black" rgba="0.06 0.06 0.07 1" specular="0.3" shininess="0.4"/>
+    <material name="white" rgba="0.92 0.92 0.92 1" specular="0.3" shininess="0.4"/>
+    <material name="gray" rgba="0.67 0.69 0.77 1" specular="0.4" shininess="0.5"/>
+    <material name="metal" rgba="0.88 0.9 0.9 1" specular="0.6" shininess="0.7"/>
+    <mesh file="base_0.obj"/>
+    <mesh file="base_1.obj"/>
+    <mesh file="base_2.obj"/>
+    <mesh file="base_3.obj"/>
+    <mesh file="base_4.obj"/>
+    <mesh file="hip_0.obj"/>
+    <mesh file="hip_1.obj"/>
+    <mesh file="thigh_0.obj"/>
+    <mesh file="thigh_1.obj"/>
+    <mesh file="thigh_mirror_0.obj"/>
+    <mesh file="thigh_mirror_1.obj"/>
+    <mesh file="calf_0.obj"/>
+    <mesh file="calf_1.obj"/>
+    <mesh file="calf_mirror_0.obj"/>
+    <mesh file="calf_mirror_1.obj"/>
+    <mesh file="foot.obj"/>
   </asset>
 
   <worldbody>
@@ -63,29 +77,35 @@
       <geom name="base_collision" class="collision" type="box" size="0.1881 0.04675 0.057"/>
       <!-- One capsule spans the URDF head cylinder (0.285 0 0.01, r 0.05) and chin sphere (0.293 0 -0.06, r 0.047). -->
       <geom name="head_collision" class="collision" type="capsule" size="0.047" fromto="0.293 0 -0.06 0.285 0 0.008"/>
-      <geom class="visual" type="box" size="0.1881 0.04675 0.057" material="body"/>
-      <geom class="visual" type="capsule" size="0.047" fromto="0.293 0 -0.06 0.285 0 0.008" material="head"/>
+      <geom class="visual" mesh="base_0" material="black"/>
+      <geom class="visual" mesh="base_1" material="black"/>
+      <geom class="visual" mesh="base_2" material="black"/>
+      <geom class="visual" mesh="base_3" material="white"/>
+      <geom class="visual" mesh="base_4" material="gray"/>
       <site name="imu" pos="-0.02557 0 0.04232" size="0.01"/>
       <camera name="track" mode="trackcom" pos="0 -2 0.8" xyaxes="1 0 0 0 0.4 1"/>
       <body name="FL_hip" pos="0.1934 0.0465 0">
         <inertial pos="-0.0054 0.00194 -0.000105" mass="0.678" fullinertia="0.00048 0.000884 0.000596 -3.01e-06 1.11e-06 -1.42e-06"/>
         <joint name="FL_hip_joint" class="hip"/>
         <geom name="FL_hip_collision" class="collision" type="cylinder" size="0.046 0.02" pos="0 0.08 0" zaxis="0 1 0"/>
-        <geom class="visual" type="cylinder" size="0.046 0.02" pos="0 0.08 0" zaxis="0 1 0" material="hip"/>
+        <geom class="visual" mesh="hip_0" material="metal"/>
+        <geom class="visual" mesh="hip_1" material="gray"/>
         <body name="FL_thigh" pos="0 0.0955 0">
           <inertial pos="-0.00374 -0.0223 -0.0327" mass="1.152" fullinertia="0.00584 0.0058 0.00103 8.72e-05 -0.000289 0.000808"/>
           <joint name="FL_thigh_joint" class="thigh_front"/>
           <geom name="FL_thigh_collision" class="collision" type="box" size="0.017 0.01225 0.055" pos="0 0 -0.1065"/>
-          <geom class="visual" type="capsule" size="0.02" fromto="0 0 0 0 0 -0.213" material="thigh_left"/>
+          <geom class="visual" mesh="thigh_0" material="metal"/>
+          <geom class="visual" mesh="thigh_1" material="gray"/>
           <body name="FL_calf" pos="0 0 -0.213">
             <inertial pos="0.00548 -0.000975 -0.115" mass="0.154" fullinertia="0.00108 0.0011 3.29e-05 3.4e-07 1.72e-05 8.28e-06"/>
             <joint name="FL_calf_joint" class="calf"/>
             <geom name="FL_calf_collision" class="collision" type="capsule" size="0.013" fromto="-0.002 0 -0.001 0.019 0 -0.18"/>
-            <geom class="visual" type="capsule" size="0.013" fromto="-0.002 0 -0.001 0.019 0 -0.18" material="calf_left"/>
+            <geom class="visual" mesh="calf_0" material="gray"/>
+            <geom class="visual" mesh="calf_1" material="black"/>
             <body name="FL_foot" pos="0 0 -0.213">
               <inertial pos="0 0 0" mass="0.04" diaginertia="9.6e-06 9.6e-06 9.6e-06"/>
               <geom name="FL_foot_collision" class="collision" type="sphere" size="0.022"/>
-              <geom class="visual" type="sphere" size="0.022" material="foot"/>
+              <geom class="visual" mesh="foot" material="black"/>
             </body>
           </body>
         </body>
@@ -94,21 +114,24 @@
         <inertial pos="-0.0054 -0.00194 -0.000105" mass="0.678" fullinertia="0.00048 0.000884 0.000596 3.01e-06 1.11e-06 1.42e-06"/>
         <joint name="FR_hip_joint" class="hip"/>
         <geom name="FR_hip_collision" class="collision" type="cylinder" size="0.046 0.02" pos="0 -0.08 0" zaxis="0 1 0"/>
-        <geom class="visual" type="cylinder" size="0.046 0.02" pos="0 -0.08 0" zaxis="0 1 0" material="hip"/>
+        <geom class="visual" mesh="hip_0" material="metal" quat="0 1 0 0"/>
+        <geom class="visual" mesh="hip_1" material="gray" quat="0 1 0 0"/>
         <body name="FR_thigh" pos="0 -0.0955 0">
           <inertial pos="-0.00374 0.0223 -0.0327" mass="1.152" fullinertia="0.00584 0.0058 0.00103 -8.72e-05 -0.000289 -0.000808"/>
           <joint name="FR_thigh_joint" class="thigh_front"/>
           <geom name="FR_thigh_collision" class="collision" type="box" size="0.017 0.01225 0.055" pos="0 0 -0.1065"/>
-          <geom class="visual" type="capsule" size="0.02" fromto="0 0 0 0 0 -0.213" material="thigh_right"/>
+          <geom class="visual" mesh="thigh_mirror_0" material="metal"/>
+          <geom class="visual" mesh="thigh_mirror_1" material="gray"/>
           <body name="FR_calf" pos="0 0 -0.213">
             <inertial pos="0.00548 0.000975 -0.115" mass="0.154" fullinertia="0.00108 0.0011 3.29e-05 -3.4e-07 1.72e-05 -8.28e-06"/>
             <joint name="FR_calf_joint" class="calf"/>
             <geom name="FR_calf_collision" class="collision" type="capsule" size="0.013" fromto="-0.002 0 -0.001 0.019 0 -0.18"/>
-            <geom class="visual" type="capsule" size="0.013" fromto="-0.002 0 -0.001 0.019 0 -0.18" material="calf_right"/>
+            <geom class="visual" mesh="calf_mirror_0" material="gray"/>
+            <geom class="visual" mesh="calf_mirror_1" material="black"/>
             <body name="FR_foot" pos="0 0 -0.213">
               <inertial pos="0 0 0" mass="0.04" diaginertia="9.6e-06 9.6e-06 9.6e-06"/>
               <geom name="FR_foot_collision" class="collision" type="sphere" size="0.022"/>
-              <geom class="visual" type="sphere" size="0.022" material="foot"/>
+              <geom class="visual" mesh="foot" material="black"/>
             </body>
           </body>
         </body>
@@ -117,21 +140,24 @@
         <inertial pos="0.0054 0.00194 -0.000105" mass="0.678" fullinertia="0.00048 0.000884 0.000596 3.01e-06 -1.11e-06 -1.42e-06"/>
         <joint name="RL_hip_joint" class="hip"/>
         <geom name="RL_hip_collision" class="collision" type="cylinder" size="0.046 0.02" pos="0 0.08 0" zaxis="0 1 0"/>
-        <geom class="visual" type="cylinder" size="0.046 0.02" pos="0 0.08 0" zaxis="0 1 0" material="hip"/>
+        <geom class="visual" mesh="hip_0" material="metal" quat="0 0 1 0"/>
+        <geom class="visual" mesh="hip_1" material="gray" quat="0 0 1 0"/>
         <body name="RL_thigh" pos="0 0.0955 0">
           <inertial pos="-0.00374 -0.0223 -0.0327" mass="1.152" fullinertia="0.00584 0.0058 0.00103 8.72e-05 -0.000289 0.000808"/>
           <joint name="RL_thigh_joint" class="thigh_rear"/>
           <geom name="RL_thigh_collision" class="collision" type="box" size="0.017 0.01225 0.055" pos="0 0 -0.1065"/>
-          <geom class="visual" type="capsule" size="0.02" fromto="0 0 0 0 0 -0.213" material="thigh_left"/>
+          <geom class="visual" mesh="thigh_0" material="metal"/>
+          <geom class="visual" mesh="thigh_1" material="gray"/>
           <body name="RL_calf" pos="0 0 -0.213">
             <inertial pos="0.00548 -0.000975 -0.115" mass="0.154" fullinertia="0.00108 0.0011 3.29e-05 3.4e-07 1.72e-05 8.28e-06"/>
             <joint name="RL_calf_joint" class="calf"/>
             <geom name="RL_calf_collision" class="collision" type="capsule" size="0.013" fromto="-0.002 0 -0.001 0.019 0 -0.18"/>
-            <geom class="visual" type="capsule" size="0.013" fromto="-0.002 0 -0.001 0.019 0 -0.18" material="calf_left"/>
+            <geom class="visual" mesh="calf_0" material="gray"/>
+            <geom class="visual" mesh="calf_1" material="black"/>
             <body name="RL_foot" pos="0 0 -0.213">
               <inertial pos="0 0 0" mass="0.04" diaginertia="9.6e-06 9.6e-06 9.6e-06"/>
               <geom name="RL_foot_collision" class="collision" type="sphere" size="0.022"/>
-              <geom class="visual" type="sphere" size="0.022" material="foot"/>
+              <geom class="visual" mesh="foot" material="black"/>
             </body>
           </body>
         </body>
@@ -140,21 +166,24 @@
         <inertial pos="0.0054 -0.00194 -0.000105" mass="0.678" fullinertia="0.00048 0.000884 0.000596 -3.01e-06 -1.11e-06 1.42e-06"/>
         <joint name="RR_hip_joint" class="hip"/>
         <geom name="RR_hip_collision" class="collision" type="cylinder" size="0.046 0.02" pos="0 -0.08 0" zaxis="0 1 0"/>
-        <geom class="visual" type="cylinder" size="0.046 0.02" pos="0 -0.08 0" zaxis="0 1 0" material="hip"/>
+        <geom class="visual" mesh="hip_0" material="metal" quat="0 0 0 1"/>
+        <geom class="visual" mesh="hip_1" material="gray" quat="0 0 0 1"/>
         <body name="RR_thigh" pos="0 -0.0955 0">
           <inertial pos="-0.00374 0.0223 -0.0327" mass="1.152" fullinertia="0.00584 0.0058 0.00103 -8.72e-05 -0.000289 -0.000808"/>
           <joint name="RR_thigh_joint" class="thigh_rear"/>
           <geom name="RR_thigh_collision" class="collision" type="box" size="0.017 0.01225 0.055" pos="0 0 -0.1065"/>
-          <geom class="visual" type="capsule" size="0.02" fromto="0 0 0 0 0 -0.213" material="thigh_right"/>
+          <geom class="visual" mesh="thigh_mirror_0" material="metal"/>
+          <geom class="visual" mesh="thigh_mirror_1" material="gray"/>
           <body name="RR_calf" pos="0 0 -0.213">
             <inertial pos="0.00548 0.000975 -0.115" mass="0.154" fullinertia="0.00108 0.0011 3.29e-05 -3.4e-07 1.72e-05 -8.28e-06"/>
             <joint name="RR_calf_joint" class="calf"/>
             <geom name="RR_calf_collision" class="collision" type="capsule" size="0.013" fromto="-0.002 0 -0.001 0.019 0 -0.18"/>
-            <geom class="visual" type="capsule" size="0.013" fromto="-0.002 0 -0.001 0.019 0 -0.18" material="calf_right"/>
+            <geom class="visual" mesh="calf_mirror_0" material="gray"/>
+            <geom class="visual" mesh="calf_mirror_1" material="black"/>
             <body name="RR_foot" pos="0 0 -0.213">
               <inertial pos="0 0 0" mass="0.04" diaginertia="9.6e-06 9.6e-06 9.6e-06"/>
               <geom name="RR_foot_collision" class="collision" type="sphere" size="0.022"/>
-              <geom class="visual" type="sphere" size="0.022" material="foot"/>
+              <geom class="visual" mesh="foot" material="black"/>
             </body>
           </body>
         </body>
