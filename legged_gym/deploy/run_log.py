@@ -30,6 +30,7 @@ from mcap.stream_reader import StreamReader
 from mcap.writer import Writer
 
 from legged_gym.utils.errors import ConfigError
+from legged_gym.utils.machine import cpu_model
 
 FLUSH_S = 1.0
 DECIMALS = 6  # floats as written: micro-radians, micro-newton-metres
@@ -44,21 +45,14 @@ def run_metadata(export_dir: Path, spec: dict, argv=None) -> dict:
     """What names a run: the export (hashes of deploy.json and the policy file), the machine, the versions."""
     import mujoco
     import torch
-    cpu = next((line.split(":", 1)[1].strip() for line in _cpuinfo() if line.startswith("model name")), "")
     return {"export": str(Path(export_dir).resolve()), "task": str(spec.get("task")),
             "deploy_json_sha256": _sha256(Path(export_dir) / "deploy.json"),
             "policy_sha256": _sha256(Path(export_dir) / spec["policy"]["torchscript"]),
-            "host": platform.node(), "platform": platform.platform(), "cpu": cpu,
+            "host": platform.node(), "platform": platform.platform(), "cpu": cpu_model(),
             "python": platform.python_version(), "mujoco": mujoco.__version__, "torch": torch.__version__,
             "argv": " ".join(sys.argv if argv is None else argv),
             "started": time.strftime("%Y-%m-%dT%H:%M:%S%z")}
 
-
-def _cpuinfo() -> list[str]:
-    try:
-        return Path("/proc/cpuinfo").read_text().splitlines()
-    except OSError:
-        return []
 
 
 def _plain(value):

@@ -7,6 +7,7 @@ from pathlib import Path
 from legged_gym.evaluation import ablation
 from legged_gym.evaluation.protocol import report
 from legged_gym.evaluation.scenarios import PAPER_SCENARIOS
+from legged_gym.utils.machine import cpu_model
 
 CURVE_PANELS = [("Train/mean_reward", "mean episode reward"), ("Growth/G", "growth G(t)"),
                 ("Metrics/standing_fraction", "fraction of robots standing (base > 0.2 m)"),
@@ -93,13 +94,3 @@ def write_report(path: Path, results: dict, curves: dict, command: str, seconds:
         if "protocol" in r:
             lines += [f"## Evaluation protocol: {label}", "", "```", report(r["protocol"]), "```", ""]
     path.write_text("\n".join(lines))
-
-
-def cpu_model() -> str:
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown CPU"
