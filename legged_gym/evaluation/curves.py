@@ -2,11 +2,21 @@
 
 from pathlib import Path
 
+from legged_gym.evaluation import records
+
 PANELS = [("Train/mean_reward", "mean episode reward"),
           ("Episode/rew_tracking_x", "tracking-x reward per second of episode"),
           ("Growth/G", "growth G(t)"),
           ("Metrics/base_height", "mean base height above terrain [m]"),
           ("Metrics/standing_fraction", "fraction of robots standing (base > 0.2 m)")]
+LABELS = dict(PANELS, **{"Policy/mean_std": "action std (the policy's Gaussian)",
+                         "Loss/entropy_coef": "entropy coefficient",
+                         **{f"Eval/{k}": f"protocol: {k} (evaluate.py --record)" for k in records.FIGURES}})
+
+
+def panels_of(tags: str) -> list:
+    """`--panels` (comma-separated TensorBoard tags, or Eval/<figure> from evaluations.csv) as (tag, title)."""
+    return [(tag, LABELS.get(tag, tag)) for tag in tags.split(",") if tag]
 
 
 def has_events(run: Path) -> bool:
@@ -15,7 +25,8 @@ def has_events(run: Path) -> bool:
 
 def read_scalars(runs: list, tags=tuple(t for t, _ in PANELS)) -> dict:
     """tag -> (iterations, values) over the folders of one run in order (a run resumed with --resume
-    continues in a new folder); a later folder overwrites the iterations it repeats."""
+    continues in a new folder); a later folder overwrites the iterations it repeats. Eval/<figure> tags
+    come from the folders' evaluations.csv."""
     from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
     merged = {}
     for run in runs:
@@ -25,6 +36,9 @@ def read_scalars(runs: list, tags=tuple(t for t, _ in PANELS)) -> dict:
         for tag in tags:
             if tag in present:
                 merged.setdefault(tag, {}).update((s.step, s.value) for s in events.Scalars(tag))
+        for tag, points in records.as_scalars(run).items():
+            if tag in tags:
+                merged.setdefault(tag, {}).update(points)
     return {tag: tuple(map(list, zip(*sorted(points.items())))) for tag, points in merged.items()}
 
 
@@ -33,11 +47,13 @@ def plot(curves_by_run: dict, out: Path, title: str, panels=PANELS) -> None:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, axes = plt.subplots(1, len(panels), figsize=(4 * len(panels), 3.2))
+    fig, axes = plt.subplots(1, len(panels), figsize=(4 * len(panels), 3.2), squeeze=False)
+    axes = axes[0]
     for ax, (tag, label) in zip(axes, panels):
         for run, curves in curves_by_run.items():
             if tag in curves:
-                ax.plot(*curves[tag], label=run, lw=1.0)
+                iterations, values = curves[tag]
+                ax.plot(iterations, values, label=run, lw=1.0, marker="o" if tag.startswith("Eval/") else None, ms=3)
         ax.set_title(label, fontsize=10)
         ax.set_xlabel("iteration")
         ax.grid(alpha=0.3)

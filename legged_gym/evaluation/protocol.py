@@ -83,12 +83,19 @@ def report(results: dict) -> str:
         for i, c in enumerate(COMMANDS):
             lines.append(f"{terrain:8}{str(tuple(float(x) for x in c)):>24}{r['err'][i]:>8.3f}{r['fall'][i]:>8.3f}"
                          f"{r['stand'][i]:>9.2f}{r['torque'][i]:>8.2f}")
-    flat, rough = results["flat"], results["rough"]
+    m = summary(results)
+    lines.append(f"eval: flat_vx_err={m['flat_vx_err']:.3f} rough_vx_err={m['rough_vx_err']:.3f} "
+                 f"fall_rate={m['fall_rate']:.3f} stand_up_s={m['stand_up_s']:.2f} yaw_err={m['yaw_err']:.3f}")
+    return "\n".join(lines)
 
+
+def summary(results: dict) -> dict:
+    """The five figures the bars judge: vx error on each terrain (the four vx commands), falls and stand-up
+    over everything, yaw error over the two yaw commands on both terrains."""
     def both(key, idx):
         return float(np.mean([results[t][key][idx] for t in results]))
 
-    lines.append(f"eval: flat_vx_err={flat['err'][:4].mean():.3f} rough_vx_err={rough['err'][:4].mean():.3f} "
-                 f"fall_rate={both('fall', slice(None)):.3f} stand_up_s={both('stand', slice(None)):.2f} "
-                 f"yaw_err={both('err', slice(6, 8)):.3f}")
-    return "\n".join(lines)
+    return {"flat_vx_err": float(results["flat"]["err"][:4].mean()),
+            "rough_vx_err": float(results["rough"]["err"][:4].mean()),
+            "fall_rate": both("fall", slice(None)), "stand_up_s": both("stand", slice(None)),
+            "yaw_err": both("err", slice(6, 8))}

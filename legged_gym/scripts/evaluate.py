@@ -15,23 +15,38 @@ instead of its estimate: a diagnosis of actor against estimator, not the protoco
 reaching the motors X ms after the state it was computed from (a multiple of
 the 5 ms substep; default 0, as in training without latency); `--nominal` on the
 export's nominal robot (no added mass, friction 1, no pushes) instead of the
-randomized ones. The last line keeps its format under both.
+randomized ones. The last line keeps its format under both. `--record` (checkpoints
+only) appends the five figures to the run's evaluations.csv, which plot_curves.py
+draws over iterations (`Eval/rough_vx_err`, ...).
 """
 
 import sys
+from pathlib import Path
 
+from legged_gym.evaluation import records
 from legged_gym.evaluation.conditions import NOMINAL, latency_overrides
 from legged_gym.evaluation.policies import EnvSettings, PolicySource, add_policy_args, load
-from legged_gym.evaluation.protocol import COMMANDS, protocol_overrides, report, run_protocol
-from legged_gym.utils.runs import LOG_ROOT
+from legged_gym.evaluation.protocol import COMMANDS, protocol_overrides, report, run_protocol, summary
+from legged_gym.utils.machine import cpu_model
+from legged_gym.utils.runs import LOG_ROOT, checkpoints
 from legged_gym.utils import cli
 from legged_gym.utils.errors import ConfigError
 
 
-def make(args, source: PolicySource, terrain: str):
+def make(args, source: PolicySource, terrain: str, loaded: list):
     settings = EnvSettings.from_args(args, num_envs=args.robots * len(COMMANDS))
     overrides = protocol_overrides(terrain) + latency_overrides(args.latency_ms) + (NOMINAL if args.nominal else [])
-    return load(source, settings, overrides, "simulator" if args.true_velocity else "estimate")[:2]
+    env, policy, path = load(source, settings, overrides, "simulator" if args.true_velocity else "estimate")
+    loaded.append(Path(path))
+    return env, policy
+
+
+def record(args, checkpoint: Path, results: dict) -> Path:
+    """One row of the checkpoint's run's evaluations.csv (`records`)."""
+    iteration = {path: i for i, path in checkpoints(checkpoint.parent).items()}[checkpoint]
+    conditions = {"latency_ms": args.latency_ms, "robots": "nominal" if args.nominal else "randomized",
+                  "velocity": "simulator" if args.true_velocity else "estimate", "cpu": cpu_model()}
+    return records.append(checkpoint.parent, iteration, summary(results), conditions)
 
 
 def main(argv=None) -> int:
@@ -45,12 +60,19 @@ def main(argv=None) -> int:
     p.add_argument("--latency_ms", type=float, default=0.0,
                    help="every robot's actuation latency [ms], a multiple of 5 (default 0)")
     p.add_argument("--nominal", action="store_true", help="the export's nominal robot instead of randomized ones")
+    p.add_argument("--record", action="store_true",
+                   help="append the figures to the run's evaluations.csv (learning curves draw them: plot_curves.py)")
     args = p.parse_args(argv)
     if args.seed is None:
         args.seed = 1
     try:
-        source = PolicySource.from_args(args)
-        results = run_protocol(lambda terrain: make(args, source, terrain), args.robots, args.seconds)
+        source, loaded = PolicySource.from_args(args), []
+        if args.record and source.export is not None:
+            raise ConfigError("--record writes a row of a training run's evaluations: use --load_run/--checkpoint, "
+                              "not --policy or --pretrained.")
+        results = run_protocol(lambda terrain: make(args, source, terrain, loaded), args.robots, args.seconds)
+        if args.record:
+            print(f"Recorded in {record(args, loaded[0], results)}")
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2

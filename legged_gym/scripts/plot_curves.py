@@ -7,14 +7,18 @@ Reads the runs' TensorBoard events; the x axis is the PPO iteration. A run
 resumed with --resume lives in a new folder that continues the iteration
 count: pass the folders in order and they are drawn as one curve (where
 iterations overlap, the later folder wins). `label=folder[,folder...]`
-arguments draw one labelled curve each, on the same panels.
+arguments draw one labelled curve each, on the same panels. `--panels` names
+other tags, e.g. the action std against the protocol's rough-ground error from
+each folder's evaluations.csv (`evaluate.py --record`):
+
+    python legged_gym/scripts/plot_curves.py a=<run> b=<run> --panels Policy/mean_std,Eval/rough_vx_err --out std.png
 """
 
 import argparse
 import sys
 from pathlib import Path
 
-from legged_gym.evaluation.curves import PANELS, has_events, plot, read_scalars
+from legged_gym.evaluation.curves import PANELS, has_events, panels_of, plot, read_scalars
 from legged_gym.utils import cli
 from legged_gym.utils.errors import ConfigError
 
@@ -33,6 +37,8 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("runs", nargs="+", help="run folders with TensorBoard events, or label=folder[,folder]")
     p.add_argument("--out", default="training_curves.png")
+    p.add_argument("--panels", help="comma-separated tags to draw instead of the default five, e.g. "
+                                    "Policy/mean_std,Eval/rough_vx_err (Eval/: the runs' evaluations.csv)")
     args = p.parse_args(argv)
     try:
         groups = runs_by_label(args.runs)
@@ -43,11 +49,12 @@ def main(argv=None) -> int:
         if not has_events(run):
             print(f"error: {run} has no TensorBoard events; pass run folders under logs/<experiment>/.", file=sys.stderr)
             return 2
-    curves = {label: read_scalars(folders) for label, folders in groups.items()}
+    panels = panels_of(args.panels) if args.panels else PANELS
+    curves = {label: read_scalars(folders, [t for t, _ in panels]) for label, folders in groups.items()}
     if not any(curves.values()):
-        print(f"error: the events hold none of {', '.join(t for t, _ in PANELS)}.", file=sys.stderr)
+        print(f"error: the events hold none of {', '.join(t for t, _ in panels)}.", file=sys.stderr)
         return 2
-    plot(curves, Path(args.out), " vs ".join(groups) if len(groups) > 1 else next(iter(groups)))
+    plot(curves, Path(args.out), " vs ".join(groups) if len(groups) > 1 else next(iter(groups)), panels)
     print(f"Curves: {args.out}")
     return 0
 

@@ -167,6 +167,32 @@ def test_evaluate_with_the_true_velocity_prints_the_protocol_line(log_root, caps
     assert "--true_velocity needs a checkpoint" in capsys.readouterr().err
 
 
+def test_recorded_evaluations_are_drawn_over_iterations_beside_the_action_std(log_root, tmp_path, capsys):
+    import shutil
+    from legged_gym.evaluation import records
+    from legged_gym.evaluation.curves import read_scalars
+    from legged_gym.scripts import evaluate, plot_curves
+    (run,) = (log_root / "go2_sata").iterdir()
+    copy = tmp_path / "go2_sata" / run.name
+    shutil.copytree(run, copy, ignore=shutil.ignore_patterns("exported", "*.mp4"))
+    argv = ["--log_root", str(tmp_path), "--robots", "1", "--seconds", "0.5", "--sim_threads", "1", "--record"]
+    assert evaluate.main([*argv, "--checkpoint", "0", "--true_velocity"]) == 0
+    assert evaluate.main([*argv, "--latency_ms", "20"]) == 0  # the last checkpoint, 20 ms late
+    line = capsys.readouterr().out.strip().splitlines()[-1]
+    (zero, late) = records.read(copy)
+    assert (zero["iteration"], zero["latency_ms"], zero["velocity"]) == ("0", "0.0", "simulator")
+    assert (late["iteration"], late["latency_ms"], late["velocity"]) == ("1", "20.0", "estimate")
+    assert float(late["rough_vx_err"]) == pytest.approx(float(line.split("rough_vx_err=")[1].split()[0]), abs=5e-4)
+    curves = read_scalars([copy], ["Policy/mean_std", "Eval/rough_vx_err"])
+    assert curves["Eval/rough_vx_err"] == ([0], [float(zero["rough_vx_err"])])  # the 0 ms rows only
+    assert curves["Policy/mean_std"][0] == [0, 1]
+    out = tmp_path / "std.png"
+    assert plot_curves.main([str(copy), "--panels", "Policy/mean_std,Eval/rough_vx_err", "--out", str(out)]) == 0
+    assert out.stat().st_size > 10_000
+    assert evaluate.main(["--pretrained", "--record"]) == 2
+    assert "--record writes a row of a training run's evaluations" in capsys.readouterr().err
+
+
 def test_evaluate_without_export_is_a_clear_error(tmp_path, capsys):
     from legged_gym.scripts import evaluate
     assert evaluate.main(["--policy", str(tmp_path)]) == 2
