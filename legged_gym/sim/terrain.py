@@ -128,8 +128,9 @@ class Terrain:
                                  diffuse=[0.8, 0.8, 0.8], castshadow=False)
         spec.visual.headlight.ambient = [0.4, 0.4, 0.4]
         # a sky, so that frames are not black above the horizon
-        spec.add_texture(name="sky", type=mujoco.mjtTexture.mjTEXTURE_SKYBOX, builtin=mujoco.mjtBuiltin.mjBUILTIN_GRADIENT,
-                         rgb1=[0.62, 0.78, 0.94], rgb2=[0.95, 0.97, 1.0], width=256, height=256)
+        spec.add_texture(name="sky", type=mujoco.mjtTexture.mjTEXTURE_SKYBOX,
+                         builtin=mujoco.mjtBuiltin.mjBUILTIN_GRADIENT, rgb1=[0.62, 0.78, 0.94], rgb2=[0.95, 0.97, 1.0],
+                         width=256, height=256)
         # a 1 m checker, so that motion reads in videos
         spec.add_texture(name="grid", type=mujoco.mjtTexture.mjTEXTURE_2D, builtin=mujoco.mjtBuiltin.mjBUILTIN_CHECKER,
                          rgb1=[0.55, 0.6, 0.65], rgb2=[0.42, 0.47, 0.52], width=64, height=64)

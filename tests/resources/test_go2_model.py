@@ -95,9 +95,11 @@ def test_each_collision_primitive_sits_inside_the_meshes_drawn_for_it(model):
             if model.geom_group[geom] != 3:
                 continue
             body = model.geom_bodyid[geom]
-            drawn = [g for g in _visual_meshes(model) if model.geom_bodyid[g] in (body, *np.flatnonzero(model.body_parentid == body))]
-            points = np.vstack([_mesh_points(model, data, g) for g in drawn])
-            assert np.all(data.geom_xpos[geom] > points.min(0)) and np.all(data.geom_xpos[geom] < points.max(0)), model.geom(geom).name
+            bodies = (body, *np.flatnonzero(model.body_parentid == body))
+            points = np.vstack([_mesh_points(model, data, g) for g in _visual_meshes(model)
+                                if model.geom_bodyid[g] in bodies])
+            centre = data.geom_xpos[geom]
+            assert np.all(centre > points.min(0)) and np.all(centre < points.max(0)), model.geom(geom).name
 
 
 def _mesh_points(model, data, geom):
