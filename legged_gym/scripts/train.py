@@ -89,12 +89,13 @@ def main(argv=None) -> int:
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
+    end = runner.current_learning_iteration + train_cfg.runner.max_iterations  # rsl-rl counts on from a resume
     try:
         runner.learn(train_cfg.runner.max_iterations, init_at_random_ep_len=True)
     except KeyboardInterrupt:
-        return save_and_exit(runner, log_dir, signal.SIGINT)
+        return save_and_exit(runner, log_dir, signal.SIGINT, end)
     except TrainingStopped as stop:
-        return save_and_exit(runner, log_dir, stop.signum)
+        return save_and_exit(runner, log_dir, stop.signum, end)
     except RuntimeError as err:  # torch.distributed's errors when another rank is lost or times out
         if not runner.is_distributed:
             raise
@@ -109,15 +110,18 @@ def main(argv=None) -> int:
     return 0
 
 
-def save_and_exit(runner, log_dir, signum: int) -> int:
-    """Save the current iteration (rank 0), say how to continue, exit 128 + the signal's number."""
+def save_and_exit(runner, log_dir, signum: int, end: int) -> int:
+    """Save the current iteration (rank 0), say how to finish the run (`--max_iterations` counts iterations
+    from the resumed one, so the rest of this run is `end` less it), exit 128 + the signal's number."""
     if log_dir is not None:
-        path = log_dir / f"model_{runner.current_learning_iteration}.pt"
+        it = runner.current_learning_iteration
+        path = log_dir / f"model_{it}.pt"
         runner.save(str(path))
         if runner.logger.writer is not None:
             runner.logger.writer.flush()
         name = signal.Signals(signum).name
-        print(f"\nStopped by {name}: saved {path}. Continue with --resume --load_run {log_dir.name}", file=sys.stderr)
+        print(f"\nStopped by {name}: saved {path}. Finish the run (iterations {it}-{end - 1}) with --resume "
+              f"--load_run {log_dir.name} --max_iterations {end - it}", file=sys.stderr)
     return 128 + signum
 
 

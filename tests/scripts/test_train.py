@@ -107,7 +107,7 @@ def test_cuda_without_cuda_is_a_clear_error(tmp_path, capsys):
     assert "no CUDA device" in capsys.readouterr().err
 
 
-def test_ctrl_c_keeps_a_checkpoint(tmp_path, monkeypatch):
+def test_ctrl_c_keeps_a_checkpoint_and_names_the_iterations_left(tmp_path, monkeypatch, capsys):
     learn = OnPolicyRunner.learn
 
     def interrupted(self, num_learning_iterations, init_at_random_ep_len=False):
@@ -119,6 +119,8 @@ def test_ctrl_c_keeps_a_checkpoint(tmp_path, monkeypatch):
     run_dir = only_run(tmp_path)
     assert (run_dir / "model_0.pt").exists()
     torch.load(run_dir / "model_0.pt", weights_only=False)
+    # a resume runs the saved iteration again: 0-4 is the rest of the 5 asked for
+    assert f"iterations 0-4) with --resume --load_run {run_dir.name} --max_iterations 5" in capsys.readouterr().err
 
 
 @pytest.mark.parametrize("value", ["0", "-5"])
