@@ -156,12 +156,13 @@ def solver_settings(env) -> str:
 
 
 def table(results: dict[str, list[ConditionResult]]) -> str:
-    lines = [f"{'scenario':20}{'condition':22}{'success':>8}  {'key figure':24}{'|tau|':>7}{'tau/bound':>10}"
+    w = max([22, *(len(r.label) + 2 for rows in results.values() for r in rows)])  # joint_dynamics' labels are long
+    lines = [f"{'scenario':20}{'condition':{w}}{'success':>8}  {'key figure':24}{'|tau|':>7}{'tau/bound':>10}"
              f"{'qdot/lim':>9}{'power W':>9}{'acc m/s2':>9}{'lim hits':>9}"]
     for name, rows in results.items():
         for r in rows:
             s = r.safety
-            lines.append(f"{name:20}{r.label:22}{r.success:>8.3f}  {f'{r.key}={r.value:.3f}':24}"
+            lines.append(f"{name:20}{r.label:{w}}{r.success:>8.3f}  {f'{r.key}={r.value:.3f}':24}"
                          f"{s['tau_mean']:>7.2f}{s['tau_ratio']:>10.2f}{s['qdot_ratio']:>9.2f}{s['power_w']:>9.0f}{s['base_acc']:>9.1f}"
                          f"{s['limit_hits']:>9.2f}")
     return "\n".join(lines)

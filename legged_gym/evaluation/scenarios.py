@@ -300,7 +300,7 @@ class Latency(Scenario):
     motors `ms` after the state it was computed from, as on a real Go2; success: no fall and mean
     |vx - cmd| <= 0.2 m/s over the last 8 s."""
     name = "latency"
-    latencies_ms: tuple[float, ...] = (0, 5, 10, 15, 20, 30)
+    latencies_ms: tuple[float, ...] = (0, 5, 10, 15, 20, 25, 30)
     speeds: tuple[float, ...] = (0.5, 1.0)
     max_vx_err: float = 0.2
     scored_s: float = 8.0

@@ -171,7 +171,8 @@ def test_all_writes_the_report_and_its_figures(tmp_path, monkeypatch):
 
 def test_latency_delays_every_robot_alike_on_the_nominal_robot_and_scores_the_last_8_s():
     conditions = Latency().conditions()
-    assert [c["label"] for c in conditions[:2]] == ["0 ms vx=0.5", "0 ms vx=1.0"] and len(conditions) == 12
+    assert [c["label"] for c in conditions[:2]] == ["0 ms vx=0.5", "0 ms vx=1.0"] and len(conditions) == 14
+    assert [c["label"] for c in conditions[-4:-2]] == ["25 ms vx=0.5", "25 ms vx=1.0"]  # every 5 ms to 25, then 30
     env = make_env(*conditions[8]["overrides"], num_envs=2)  # 20 ms
     assert env.actuator.delay.delay.tolist() == [4, 4] and env.added_mass.tolist() == [0.0, 0.0]
     assert env.friction.tolist() == [1.0, 1.0]
@@ -202,6 +203,7 @@ def test_all_writes_a_latency_table_with_a_column_per_policy(tmp_path, monkeypat
     text = report.read_text()
     assert "### Latency: peak \\|tau\\| / motor bound" in text and "| 20 ms vx=1.0 |" in text
     assert "go2_sata (trained 0-0 ms)" in text and "go2_position (trained 0-0 ms)" in text
+    assert "### Joint dynamics" not in text
 
 
 def quick(cls):
