@@ -24,15 +24,20 @@ class LatencyCfg:
     # a curriculum: the range's upper end rises from lo to hi in equal steps over this many policy steps of
     # training (24 per iteration), counted from the run's first step and saved in its checkpoints; 0: all at once
     ramp_steps: int = 0
+    # policy steps of training before the ramp starts (the range's lower end until then)
+    ramp_start_steps: int = 0
     # the range the policy was trained with, when it is evaluated at another (deploy.json records it); None: substeps
     trained: Optional[tuple[int, int]] = None
 
 
-def ramped_upper(lo: int, hi: int, ramp_steps: int, step: int) -> int:
-    """The latency range's upper end `step` policy steps into a ramp of `ramp_steps` from lo to hi."""
-    if ramp_steps <= 0 or step >= ramp_steps:
+def ramped_upper(lo: int, hi: int, ramp_steps: int, step: int, start: int = 0) -> int:
+    """The latency range's upper end `step` policy steps into training: lo until `start`, then rising to hi over
+    `ramp_steps`."""
+    if step < start:
+        return lo
+    if ramp_steps <= 0 or step - start >= ramp_steps:
         return hi
-    return lo + (hi - lo) * step // ramp_steps
+    return lo + (hi - lo) * (step - start) // ramp_steps
 
 
 class Delay:

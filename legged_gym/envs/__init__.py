@@ -15,7 +15,7 @@ from legged_gym.envs.go2.go2_position import Go2Position
 from legged_gym.envs.go2.go2_position_config import Go2PositionCfg
 from legged_gym.envs.go2.go2_sata import Go2Sata, Go2SataSent
 from legged_gym.envs.go2.go2_sata_config import Go2SataCfg
-from legged_gym.schedules import GrowthCfg
+from legged_gym.schedules import GrowthCfg, TurningStageCfg
 from legged_gym.utils.task_registry import task_registry
 
 
@@ -68,22 +68,29 @@ class Go2SataLatencyCfg(Go2SataFastTurningCfg):
     latency: LatencyCfg = field(default_factory=lambda: LatencyCfg(substeps=(0, 5)))
 
 
-# go2_sata_robot's latency curriculum: 0 ms at first, the full 0-25 ms from iteration 500 (24 policy steps each)
-ROBOT_LATENCY_RAMP_STEPS = 500 * 24
+# go2_sata_robot's stages, as the hand-made recipe had them: the paper's reward and commands until iteration 600
+# (24 policy steps each), then turning in place and the 0-25 ms latency, ramped in to iteration 900
+ROBOT_STAGE_STEPS = 600 * 24
+ROBOT_LATENCY_RAMP_STEPS = 300 * 24
 
 
 @dataclass
 class Go2SataRobotCfg(Go2SataLatencyCfg):
-    """The policy for a real Go2, the whole recipe from random weights (issue 37): go2_sata_fast_turning's
-    growth, reward and commands; 0-25 ms of actuation latency, ramped in over the first 500 iterations; the
-    Hill stage on the motor drivers (`actuator.hill_on_motor`: the torque request and its damping gain are
-    late, the damping meets the joint velocity of the moment, docs/latency.md); the Go2's mechanical joint
-    stops, SATA's ranges kept as the trained range (soft-limit penalty, and an episode ends 0.15 rad / G^2 past
-    them: no such end while the capacity is small, 0.15 rad at full capacity); randomized joints (damping,
-    friction loss, armature, motor strength); and ground friction from 0.4 (Unitree's simulator gives the
-    Go2's feet 0.4; the paper's range starts at 0.5)."""
+    """The policy for a real Go2, the whole recipe from random weights (issue 37): go2_sata_fast's growth; the
+    paper's reward and commands until iteration 600, then go2_sata_turning's (`turning`: tracking-yaw weight
+    25, linear commands under 0.25 m/s pure turns; from the first iteration they kept a from-scratch run lying
+    down, `schedules/stages.py`); 0-25 ms of actuation latency, ramped in over iterations 600-900; the Hill
+    stage on the motor drivers (`actuator.hill_on_motor`: the torque request and its damping gain are late,
+    the damping meets the joint velocity of the moment, docs/latency.md); the Go2's mechanical joint stops,
+    SATA's ranges kept as the trained range (soft-limit penalty, and an episode ends 0.15 rad / G^2 past them:
+    no such end while the capacity is small, 0.15 rad at full capacity); randomized joints (damping, friction
+    loss, armature, motor strength); and ground friction from 0.4 (Unitree's simulator gives the Go2's feet
+    0.4; the paper's range starts at 0.5)."""
+    rewards: RewardsCfg = field(default_factory=RewardsCfg)
+    commands: CommandsCfg = field(default_factory=CommandsCfg)
+    turning: TurningStageCfg = field(default_factory=lambda: TurningStageCfg(from_steps=ROBOT_STAGE_STEPS))
     actuator: BiomechanicalActuatorCfg = field(default_factory=lambda: BiomechanicalActuatorCfg(hill_on_motor=True))
-    latency: LatencyCfg = field(default_factory=lambda: LatencyCfg(substeps=(0, 5),
+    latency: LatencyCfg = field(default_factory=lambda: LatencyCfg(substeps=(0, 5), ramp_start_steps=ROBOT_STAGE_STEPS,
                                                                    ramp_steps=ROBOT_LATENCY_RAMP_STEPS))
     asset: AssetCfg = field(default_factory=lambda: AssetCfg(mechanical_stops=True, termination_margin=0.15,
                                                              termination_margin_grows=True))

@@ -7,7 +7,7 @@ from legged_gym.utils.errors import ConfigError
 # is an explicit condition, `latency_overrides`, never a training ramp)
 DEPLOYMENT = ["growth.fixed_G=1.0", "domain_rand.push_robots=false", "domain_rand.action_loss_prob=0",
               "domain_rand.obs_loss_prob=0", "noise.add_noise=false", "latency.substeps=[0,0]",
-              "latency.ramp_steps=0"]
+              "latency.ramp_steps=0", "latency.ramp_start_steps=0"]
 # the robot of the export's scene.xml: Unitree's masses, friction 1, the MJCF's joints, no fatigue, the exact
 # reset pose
 NOMINAL = ["domain_rand.added_mass_range=[0,0]", "domain_rand.com_offset_x=[0,0]", "domain_rand.com_offset_y=[0,0]",

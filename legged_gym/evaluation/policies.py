@@ -15,6 +15,7 @@ from legged_gym.envs import task_registry
 from legged_gym.evaluation.conditions import DEPLOYMENT
 from legged_gym.utils.cli import apply_settings
 from legged_gym.utils.config import apply_overrides, load_yaml
+from legged_gym.schedules import final_stage
 from legged_gym.utils.errors import ConfigError
 from legged_gym.deploy.export import ExportedPolicy
 from legged_gym.utils.runs import LOG_ROOT, find_checkpoint, load_checkpoint, pretrained_policy_dir, resolve_device
@@ -109,10 +110,12 @@ def load_exported(source: PolicySource, settings: EnvSettings = EnvSettings(), e
 
 def deployment_overrides(settings: EnvSettings, env_cfg, train_cfg, extra_overrides,
                          trained_latency: bool = False) -> None:
-    """Deployment conditions, then the caller's settings, then its overrides: the later wins. The latency range
-    the config was trained with is kept for the export before deployment's own applies; `trained_latency`
-    keeps that range instead of deployment's none (a real robot's latency, for fitting the estimator)."""
+    """The training's last stage, deployment conditions, then the caller's settings, then its overrides: the later
+    wins. The latency range the config was trained with is kept for the export before deployment's own applies;
+    `trained_latency` keeps that range instead of deployment's none (a real robot's latency, for fitting the
+    estimator)."""
     env_cfg.latency.trained = env_cfg.latency.trained or tuple(env_cfg.latency.substeps)
+    final_stage(env_cfg)
     apply_overrides(env_cfg, DEPLOYMENT)
     if trained_latency:
         env_cfg.latency.substeps = env_cfg.latency.trained

@@ -59,3 +59,5 @@ def test_a_latency_ramp_raises_the_upper_end_in_equal_steps_and_then_holds_it():
     uppers = [ramped_upper(1, 5, ramp_steps=8, step=t) for t in range(11)]
     assert uppers == [1, 1, 2, 2, 3, 3, 4, 4, 5, 5, 5]
     assert ramped_upper(0, 5, ramp_steps=0, step=0) == 5  # no ramp: the whole range at once
+    late = [ramped_upper(1, 5, ramp_steps=8, step=t, start=3) for t in range(14)]
+    assert late == [1, 1, 1, *uppers]  # a later start: the lower end until then, the same ramp after

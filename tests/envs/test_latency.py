@@ -59,7 +59,7 @@ def test_a_latency_ramp_draws_only_the_narrow_range_early_and_a_checkpoint_keeps
     resumed = make_env("latency.substeps=[0,4]", "latency.ramp_steps=4", num_envs=64)
     resumed.load_state_dict(env.state_dict())
     resumed.reset_idx(torch.arange(resumed.num_envs))
-    assert resumed.latency_step == 4 and resumed.actuator.delay.delay.max() == 4
+    assert resumed.policy_step == 4 and resumed.actuator.delay.delay.max() == 4
 
 
 def test_the_pd_target_crosses_the_wire_late_and_the_law_uses_the_current_joint_state():

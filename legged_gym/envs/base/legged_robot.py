@@ -20,7 +20,7 @@ from tensordict import TensorDict
 
 from legged_gym.actuators import make_actuator, ramped_upper
 from legged_gym.envs.base.legged_robot_config import LeggedRobotCfg
-from legged_gym.schedules import Growth
+from legged_gym.schedules import Growth, in_turning_stage
 from legged_gym.sim.batch_sim import BatchSim, build_spec, compile_spec, joint_ranges_of, motor_joints
 from legged_gym.sim.terrain import Terrain
 from legged_gym.utils.errors import ConfigError
@@ -68,14 +68,13 @@ class LeggedRobot:
         self.joint_dynamics = torch.from_numpy(np.tile(self.sim.nominal_joint_dynamics(), (self.num_envs, 1))).float()
         self._init_buffers(model)
         self.latency_range = self._latency_range(cfg.latency.substeps)
-        if cfg.latency.ramp_steps < 0:
-            raise ConfigError(f"latency.ramp_steps must be 0 (no ramp) or a number of policy steps, "
-                              f"got {cfg.latency.ramp_steps}.")
-        self.latency_step = 0  # policy steps into the latency ramp (`latency.ramp_steps`)
+        self.policy_step = 0  # policy steps since the run's first (the latency ramp and the turning stage)
+        self.min_lin_vel_norm = cfg.commands.min_lin_vel_norm
         self.actuator = make_actuator(cfg.actuator, self.num_envs, torch.from_numpy(self.sim.torque_bound).float(),
                                       cfg.sim.dt, self.default_dof_pos, self.latency_range[1], self._sent_frames())
         self.actuator.set_torque_limit(self.growth.tau_limit)
         self._prepare_reward_functions()
+        self._check_schedules()
         self.reset_idx(torch.arange(self.num_envs))
         self._refresh_state()
         self.compute_observations()
@@ -222,15 +221,36 @@ class LeggedRobot:
     @property
     def latency_upper(self) -> int:
         """The upper end of the latency range a reset draws from now (`latency.ramp_steps` raises it)."""
-        return ramped_upper(*self.latency_range, self.cfg.latency.ramp_steps, self.latency_step)
+        lat = self.cfg.latency
+        return ramped_upper(*self.latency_range, lat.ramp_steps, self.policy_step, lat.ramp_start_steps)
 
     def state_dict(self) -> dict:
-        """Environment state a training checkpoint must restore: the growth step and how far the latency ramp is."""
-        return {"growth": self.growth.state_dict(), "latency_step": self.latency_step}
+        """Environment state a training checkpoint must restore: the growth step and the policy steps so far."""
+        return {"growth": self.growth.state_dict(), "policy_step": self.policy_step}
 
     def load_state_dict(self, state: dict) -> None:
         self.growth.load_state_dict(state["growth"])
-        self.latency_step = int(state.get("latency_step", 0))  # a run from before the ramp starts it afresh
+        # "latency_step": its name until the turning stage counted it too; a run from before either starts at 0
+        self.policy_step = int(state.get("policy_step", state.get("latency_step", 0)))
+        self._enter_stages()
+
+    def _check_schedules(self) -> None:
+        """Clear errors for the schedule settings a user can get wrong."""
+        lat, turning = self.cfg.latency, self.cfg.turning
+        if min(lat.ramp_steps, lat.ramp_start_steps, turning.from_steps) < 0:
+            raise ConfigError(f"latency.ramp_steps, latency.ramp_start_steps and turning.from_steps count policy "
+                              f"steps (0: none), got {lat.ramp_steps}, {lat.ramp_start_steps} and "
+                              f"{turning.from_steps}.")
+        if turning.from_steps and "tracking_yaw" not in self.reward_functions:
+            raise ConfigError("turning.from_steps sets the tracking-yaw weight, but this task has none "
+                              "(rewards.scales.tracking_yaw = 0); give it one or set turning.from_steps=0.")
+
+    def _enter_stages(self) -> None:
+        """The turning stage's yaw weight and command rule, once the run has reached it (`turning.from_steps`)."""
+        turning = self.cfg.turning
+        if in_turning_stage(turning, self.policy_step):
+            self.reward_scales["tracking_yaw"] = turning.tracking_yaw * self.cfg.rewards.dt
+            self.min_lin_vel_norm = turning.min_lin_vel_norm
 
     # ----- rsl-rl VecEnv ---------------------------------------------------------------------
     def get_observations(self) -> TensorDict:
@@ -243,7 +263,9 @@ class LeggedRobot:
         self.actuator.lose_actions(lost)
         self.actuator.set_torque_limit(self.growth.tau_limit)
         substeps = self.growth.substeps()
-        self.latency_step += 1
+        self.policy_step += 1
+        if self.policy_step == self.cfg.turning.from_steps:
+            self._enter_stages()
         diverged = np.zeros(self.num_envs, dtype=bool)
         for _ in range(substeps):
             q = torch.nan_to_num(torch.from_numpy(self.sim.qpos[:, 7:]).float(), 0.0, 0.0, 0.0)
@@ -280,7 +302,12 @@ class LeggedRobot:
                 "Sim/diverged_total": float(self.diverged_count),
                 "Metrics/base_height": self.base_height.mean().item(),
                 "Metrics/standing_fraction": (self.base_height > 0.2).float().mean().item(),
-                "Latency/max_substeps": float(self.latency_upper), **self._range_log()}
+                "Latency/max_substeps": float(self.latency_upper), **self._range_log(), **self._stage_log()}
+
+    def _stage_log(self) -> dict:
+        if not self.cfg.turning.from_steps:
+            return {}
+        return {"Stage/turning": float(in_turning_stage(self.cfg.turning, self.policy_step))}
 
     def _range_log(self) -> dict:
         """With mechanical stops: how far past the trained range the joints are, the robots' largest [rad]."""
@@ -336,7 +363,7 @@ class LeggedRobot:
         ranges = torch.tensor(self.command_ranges(), dtype=torch.float32)
         u = torch.rand(len(env_ids), 3, generator=self.gen)
         commands = ranges[:, 0] + u * (ranges[:, 1] - ranges[:, 0])
-        commands[commands[:, :2].norm(dim=1) < self.cfg.commands.min_lin_vel_norm, :2] = 0.0
+        commands[commands[:, :2].norm(dim=1) < self.min_lin_vel_norm, :2] = 0.0
         self.commands[env_ids] = commands
 
     def check_termination(self) -> None:

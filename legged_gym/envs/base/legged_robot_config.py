@@ -12,7 +12,7 @@ from typing import Optional
 from legged_gym import LEGGED_GYM_ROOT_DIR
 from legged_gym.actuators import BiomechanicalActuatorCfg, LatencyCfg
 from legged_gym.robots import go2
-from legged_gym.schedules import GrowthCfg
+from legged_gym.schedules import GrowthCfg, TurningStageCfg
 from legged_gym.sim.terrain import TerrainCfg
 
 
@@ -179,6 +179,7 @@ class LeggedRobotCfg:
     actuator: BiomechanicalActuatorCfg = field(default_factory=BiomechanicalActuatorCfg)
     latency: LatencyCfg = field(default_factory=LatencyCfg)
     growth: GrowthCfg = field(default_factory=GrowthCfg)
+    turning: TurningStageCfg = field(default_factory=TurningStageCfg)
     commands: CommandsCfg = field(default_factory=CommandsCfg)
     domain_rand: DomainRandCfg = field(default_factory=DomainRandCfg)
     obs_scales: ObsScalesCfg = field(default_factory=ObsScalesCfg)

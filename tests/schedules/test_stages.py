@@ -1,0 +1,56 @@
+"""The turning stage: the paper's yaw weight and commands until its step, the turning ones from it, on resume too."""
+
+import pytest
+import torch
+
+from legged_gym.envs import task_registry
+from legged_gym.utils.errors import ConfigError
+
+DT = 0.005  # rewards.dt
+
+
+def short_lin_commands(env) -> float:
+    """The share of fresh commands whose linear part is under 0.25 m/s but not zero."""
+    env._resample_commands(torch.arange(env.num_envs))
+    norm = env.commands[:, :2].norm(dim=1)
+    return ((norm > 0) & (norm < 0.25)).float().mean().item()
+
+
+def test_the_turning_stage_switches_the_yaw_weight_and_the_commands_at_its_step_and_a_resume_keeps_it(make_env):
+    env = make_env("turning.from_steps=3", "growth.fixed_G=1.0", num_envs=256)
+    assert env.reward_scales["tracking_yaw"] == pytest.approx(5 * DT) and short_lin_commands(env) > 0.02
+    for _ in range(2):
+        env.step(torch.zeros(env.num_envs, env.num_actions))
+    assert env.reward_scales["tracking_yaw"] == pytest.approx(5 * DT)  # step 2 of 3
+    env.step(torch.zeros(env.num_envs, env.num_actions))
+    assert env.reward_scales["tracking_yaw"] == pytest.approx(25 * DT) and short_lin_commands(env) == 0.0
+    resumed = make_env("turning.from_steps=3", "growth.fixed_G=1.0", num_envs=256)
+    resumed.load_state_dict(env.state_dict())
+    assert resumed.reward_scales["tracking_yaw"] == pytest.approx(25 * DT) and short_lin_commands(resumed) == 0.0
+
+
+def test_a_checkpoint_from_before_the_stages_resumes_at_its_latency_step(make_env):
+    env = make_env("turning.from_steps=3", num_envs=2)
+    env.load_state_dict({"growth": env.growth.state_dict(), "latency_step": 5})
+    assert env.policy_step == 5 and env.reward_scales["tracking_yaw"] == pytest.approx(25 * DT)
+
+
+def test_go2_sata_robot_turns_from_iteration_600_and_its_latency_ramps_in_to_900():
+    cfg = task_registry.get_env_cfg("go2_sata_robot")
+    assert cfg.turning.from_steps == 600 * 24 and cfg.rewards.scales.tracking_yaw == 5.0
+    assert cfg.commands.min_lin_vel_norm == 0.0 and cfg.latency.ramp_start_steps == 600 * 24
+    assert cfg.latency.ramp_start_steps + cfg.latency.ramp_steps == 900 * 24
+
+
+def test_a_turning_stage_without_a_yaw_reward_is_a_clear_error(make_env):
+    with pytest.raises(ConfigError, match="tracking_yaw = 0"):
+        make_env("turning.from_steps=3", "rewards.scales.tracking_yaw=0")
+
+
+def test_evaluation_runs_go2_sata_robot_in_its_last_stage_with_its_whole_latency_range():
+    from legged_gym.evaluation.policies import EnvSettings, deployment_overrides
+    env_cfg, train_cfg = task_registry.get_env_cfg("go2_sata_robot"), task_registry.get_train_cfg("go2_sata_robot")
+    deployment_overrides(EnvSettings(), env_cfg, train_cfg, [], trained_latency=True)
+    assert env_cfg.rewards.scales.tracking_yaw == 25.0 and env_cfg.commands.min_lin_vel_norm == 0.25
+    assert env_cfg.turning.from_steps == 0 and env_cfg.latency.ramp_start_steps == 0
+    assert tuple(env_cfg.latency.substeps) == (0, 5) and env_cfg.latency.ramp_steps == 0
