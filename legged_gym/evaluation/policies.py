@@ -13,9 +13,9 @@ from rsl_rl.runners import OnPolicyRunner
 
 from legged_gym.envs import task_registry
 from legged_gym.evaluation.conditions import DEPLOYMENT
+from legged_gym.schedules import final_stage
 from legged_gym.utils.cli import apply_settings
 from legged_gym.utils.config import apply_overrides, load_yaml
-from legged_gym.schedules import final_stage
 from legged_gym.utils.errors import ConfigError
 from legged_gym.deploy.export import ExportedPolicy
 from legged_gym.utils.runs import LOG_ROOT, find_checkpoint, load_checkpoint, pretrained_policy_dir, resolve_device
