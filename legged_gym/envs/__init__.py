@@ -98,11 +98,18 @@ class Go2SataRobotCfg(Go2SataLatencyCfg):
         friction_range=(0.4, 1.25), joint_dynamics=JointDynamicsCfg(randomize=True)))
 
 
+# the hand-made recipe's std handling: the paper's entropy bonus while the robot learns to stand and walk, none in
+# the last iterations (its std 4.65 -> 3.1 over 200 iterations at 0, rough ground back under its bar)
+ROBOT_ENTROPY_OFF_STEPS = 1200 * 24
+
+
 @dataclass
 class Go2SataRobotPPOCfg(LeggedRobotPPOCfg):
-    """The paper's PPO with the entropy bonus fading as the capacity grows (x (1 - G)), 1,500 iterations."""
+    """The paper's PPO for 1,500 iterations, the entropy bonus off for the last 300. Faded with the capacity
+    instead (x (1 - G)), two from-scratch runs never stood up (docs/training.md)."""
     runner: RunnerCfg = field(default_factory=lambda: RunnerCfg(max_iterations=1500))
-    algorithm: AlgorithmCfg = field(default_factory=lambda: AlgorithmCfg(entropy_decay="growth"))
+    algorithm: AlgorithmCfg = field(
+        default_factory=lambda: AlgorithmCfg(entropy_off_from_steps=ROBOT_ENTROPY_OFF_STEPS))
 
 
 task_registry.register("go2_sata", Go2Sata, Go2SataCfg, LeggedRobotPPOCfg)

@@ -11,9 +11,9 @@ precision.py). With it on, the rollout's forward passes run under the same bf16
 autocast as the update (a quarter of the collection's non-physics time in fp32),
 so the stored log-probabilities come from the precision that recomputes them.
 With `entropy_decay="growth"` the entropy bonus is scaled by 1 - G before each
-update. The checkpoint gains the estimator optimizer and the
-environment's state (the growth step), so a resumed run continues the same
-G(t) curve. Under torchrun the estimator's gradients are averaged over ranks
+update; from `entropy_off_from_steps` (the environment's policy step) it is 0.
+The checkpoint gains the estimator optimizer and the environment's state (the
+growth step), so a resumed run continues the same G(t) curve. Under torchrun the estimator's gradients are averaged over ranks
 like PPO's, and a stop the ranks agreed on ends training before an update.
 """
 
@@ -37,13 +37,18 @@ ENTROPY_DECAYS = ("none", "growth")  # train.algorithm.entropy_decay
 class EstimatorPPO(PPO):
     def __init__(self, actor, critic, storage, estimator_learning_rate: float = 1e-3,
                  estimator_num_epochs: int = 1, estimator_num_mini_batches: int = 4,
-                 estimator_target_group: str = "estimator_target", entropy_decay: str = "none", **kwargs):
+                 estimator_target_group: str = "estimator_target", entropy_decay: str = "none",
+                 entropy_off_from_steps: int | None = None, **kwargs):
         kwargs["use_mixed_precision"] = resolve_mixed_precision(kwargs.get("use_mixed_precision", False),
                                                                 kwargs.get("device", "cpu"))
         super().__init__(actor, critic, storage, **kwargs)
         if entropy_decay not in ENTROPY_DECAYS:
             raise ConfigError(f"train.algorithm.entropy_decay must be one of {ENTROPY_DECAYS}, got '{entropy_decay}'.")
+        if entropy_off_from_steps is not None and entropy_off_from_steps < 0:
+            raise ConfigError(f"train.algorithm.entropy_off_from_steps counts policy steps and must be >= 0 (or null), "
+                              f"got {entropy_off_from_steps}.")
         self.entropy_decay = entropy_decay
+        self.entropy_off_from_steps = entropy_off_from_steps
         self.entropy_coef_start = self.entropy_coef
         for module in chain(actor.modules(), critic.modules()):
             if isinstance(module, torch.nn.ELU):
@@ -76,14 +81,22 @@ class EstimatorPPO(PPO):
         if self.stop_request is not None and self.stop_request.agreed():
             raise TrainingStopped(self.stop_request.signal)
         self.reduce_seconds = 0.0
-        if self.entropy_decay == "growth" and self.env is not None:
-            self.entropy_coef = self.entropy_coef_start * (1.0 - self.env.G)
+        if self.env is not None:
+            self.entropy_coef = self._entropy_coef()
         estimator_losses = self._update_estimator()
         losses = super().update()
         losses.update(estimator_losses)
-        if self.entropy_decay != "none":
+        if self.entropy_decay != "none" or self.entropy_off_from_steps is not None:
             losses["entropy_coef"] = self.entropy_coef  # TensorBoard: Loss/entropy_coef
         return losses
+
+    def _entropy_coef(self) -> float:
+        """This update's entropy bonus: entropy_coef, x (1 - G) with the growth decay, 0 once switched off."""
+        if self.entropy_off_from_steps is not None and self.env.policy_step >= self.entropy_off_from_steps:
+            return 0.0
+        if self.entropy_decay == "growth":
+            return self.entropy_coef_start * (1.0 - self.env.G)
+        return self.entropy_coef_start
 
     def _batch_groups(self) -> list[str]:
         """The observation groups actor and critic read in the PPO update."""

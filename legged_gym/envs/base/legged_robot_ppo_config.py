@@ -42,6 +42,8 @@ class AlgorithmCfg:
     # capacity grows. SATA's tanh makes action noise past saturation free, so a constant bonus keeps inflating
     # the std (1.0 to 4.65 over 1,200 iterations) while rough ground gets worse (docs/training.md)
     entropy_decay: str = "none"
+    # from this policy step (24 per iteration) on, no bonus at all: the std shrinks back once the gait is learned
+    entropy_off_from_steps: Optional[int] = None
     value_loss_coef: float = 1.0
     use_clipped_value_loss: bool = True
     learning_rate: float = 1e-3
