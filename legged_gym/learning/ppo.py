@@ -13,8 +13,9 @@ so the stored log-probabilities come from the precision that recomputes them.
 With `entropy_decay="growth"` the entropy bonus is scaled by 1 - G before each
 update; from `entropy_off_from_steps` (the environment's policy step) it is 0.
 The checkpoint gains the estimator optimizer and the environment's state (the
-growth step), so a resumed run continues the same G(t) curve. Under torchrun the estimator's gradients are averaged over ranks
-like PPO's, and a stop the ranks agreed on ends training before an update.
+growth step), so a resumed run continues the same G(t) curve. Under torchrun the
+estimator's gradients are averaged over ranks like PPO's, and a stop the ranks
+agreed on ends training before an update.
 """
 
 import time
