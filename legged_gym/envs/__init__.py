@@ -68,10 +68,11 @@ class Go2SataLatencyCfg(Go2SataFastTurningCfg):
     latency: LatencyCfg = field(default_factory=lambda: LatencyCfg(substeps=(0, 5)))
 
 
-# go2_sata_robot's stages, as the hand-made recipe had them: the paper's reward and commands until iteration 600
-# (24 policy steps each), then turning in place and the 0-25 ms latency, ramped in to iteration 900
+# go2_sata_robot's stages, as the hand-made recipe had them: go2_sata_fast's world until iteration 600 (24 policy
+# steps each), then turning in place, the joint-limit termination, and the 0-25 ms latency and the joint
+# randomization, both ramped in to iteration 900
 ROBOT_STAGE_STEPS = 600 * 24
-ROBOT_LATENCY_RAMP_STEPS = 300 * 24
+ROBOT_RAMP_STEPS = 300 * 24
 
 
 @dataclass
@@ -82,20 +83,23 @@ class Go2SataRobotCfg(Go2SataLatencyCfg):
     down, `schedules/stages.py`); 0-25 ms of actuation latency, ramped in over iterations 600-900; the Hill
     stage on the motor drivers (`actuator.hill_on_motor`: the torque request and its damping gain are late,
     the damping meets the joint velocity of the moment, docs/latency.md); the Go2's mechanical joint stops,
-    SATA's ranges kept as the trained range (soft-limit penalty, and an episode ends 0.15 rad / G^2 past them:
-    no such end while the capacity is small, 0.15 rad at full capacity); randomized joints (damping, friction
-    loss, armature, motor strength); and ground friction from 0.4 (Unitree's simulator gives the Go2's feet
-    0.4; the paper's range starts at 0.5)."""
+    SATA's ranges kept as the trained range (the soft-limit penalty throughout; from iteration 600 an episode
+    ends 0.15 rad / G^2 past them, 0.15 rad at full capacity); randomized joints (damping, friction loss,
+    armature, motor strength), ramped in over iterations 600-900 (from the first iteration, they and the
+    termination kept three runs lying down); and ground friction from 0.4 (Unitree's simulator gives the
+    Go2's feet 0.4; the paper's range starts at 0.5)."""
     rewards: RewardsCfg = field(default_factory=RewardsCfg)
     commands: CommandsCfg = field(default_factory=CommandsCfg)
     turning: TurningStageCfg = field(default_factory=lambda: TurningStageCfg(from_steps=ROBOT_STAGE_STEPS))
     actuator: BiomechanicalActuatorCfg = field(default_factory=lambda: BiomechanicalActuatorCfg(hill_on_motor=True))
     latency: LatencyCfg = field(default_factory=lambda: LatencyCfg(substeps=(0, 5), ramp_start_steps=ROBOT_STAGE_STEPS,
-                                                                   ramp_steps=ROBOT_LATENCY_RAMP_STEPS))
+                                                                   ramp_steps=ROBOT_RAMP_STEPS))
     asset: AssetCfg = field(default_factory=lambda: AssetCfg(mechanical_stops=True, termination_margin=0.15,
-                                                             termination_margin_grows=True))
+                                                             termination_margin_grows=True,
+                                                             termination_from_steps=ROBOT_STAGE_STEPS))
     domain_rand: DomainRandCfg = field(default_factory=lambda: DomainRandCfg(
-        friction_range=(0.4, 1.25), joint_dynamics=JointDynamicsCfg(randomize=True)))
+        friction_range=(0.4, 1.25), joint_dynamics=JointDynamicsCfg(
+            randomize=True, ramp_start_steps=ROBOT_STAGE_STEPS, ramp_steps=ROBOT_RAMP_STEPS)))
 
 
 # the hand-made recipe's std handling: the paper's entropy bonus while the robot learns to stand and walk, none in

@@ -1,4 +1,4 @@
 from legged_gym.schedules.growth import Growth, GrowthCfg
-from legged_gym.schedules.stages import TurningStageCfg, final_stage, in_turning_stage
+from legged_gym.schedules.stages import TurningStageCfg, final_stage, in_turning_stage, ramp_fraction
 
-__all__ = ["Growth", "GrowthCfg", "TurningStageCfg", "final_stage", "in_turning_stage"]
+__all__ = ["Growth", "GrowthCfg", "TurningStageCfg", "final_stage", "in_turning_stage", "ramp_fraction"]

@@ -1,5 +1,11 @@
 """Training stages after the first: what changes at a given policy step of a run.
 
+go2_sata_robot's robot side starts with the turning stage: until then the robot learns to stand and walk as
+go2_sata_fast does (with the Go2's mechanical stops and the soft-limit penalty), and from then on its joints are
+randomized (`domain_rand.joint_dynamics.ramp_start_steps`, opened over `ramp_steps`) and a joint held past the
+trained range ends its episode (`asset.termination_from_steps`). With both from the first iteration three
+from-scratch runs lay on the ground to iteration 300-500 (docs/training.md).
+
 The turning stage is go2_sata_robot's: the hand-made recipe trained go2_sata_fast (the paper's reward and
 commands) to iteration 600 and only then go2_sata_fast_turning's yaw weight and pure turns; the turning
 reward from the first iteration delays standing up (docs/training_log.md, session 10: standing fraction 0.004
@@ -23,9 +29,21 @@ def in_turning_stage(cfg: TurningStageCfg, policy_step: int) -> bool:
     return 0 < cfg.from_steps <= policy_step
 
 
+def ramp_fraction(step: int, start: int, steps: int) -> float:
+    """How far a ramp of `steps` policy steps from `start` has come at `step`: 0 before it, 1 from its end (and
+    at once when `steps` is 0)."""
+    if step < start:
+        return 0.0
+    return 1.0 if steps <= 0 else min(1.0, (step - start) / steps)
+
+
 def final_stage(env_cfg) -> None:
     """A task's config as its training ends (evaluation, fitting and deployment run there): its turning stage's
-    weight and command rule in place, no stage left to enter."""
+    weight and command rule in place, the joint ranges open and the joint-limit termination on, no stage left
+    to enter."""
+    joints = env_cfg.domain_rand.joint_dynamics
+    joints.ramp_start_steps = joints.ramp_steps = 0
+    env_cfg.asset.termination_from_steps = 0
     turning = env_cfg.turning
     if turning.from_steps:
         env_cfg.rewards.scales.tracking_yaw = turning.tracking_yaw

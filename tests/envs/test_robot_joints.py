@@ -1,5 +1,6 @@
 """go2_sata_robot's joints: the Go2's mechanical stops with SATA's ranges as the trained range, the joint model
-randomized per robot through per-world model fields, the termination margin that grows with G."""
+randomized per robot through per-world model fields and ramped in from its stage, the termination margin that
+grows with G and the termination's own stage."""
 
 import numpy as np
 import pytest
@@ -12,8 +13,19 @@ FLAT = ["terrain.mesh_type=plane", "sim.threads=1"]
 FRONT_THIGH = 1  # FL_thigh_joint in motor order
 
 
+# go2_sata_robot's last stage: its joints randomized and the joint-limit termination on from the first step
+LAST_STAGE = ["domain_rand.joint_dynamics.ramp_start_steps=0", "domain_rand.joint_dynamics.ramp_steps=0",
+              "asset.termination_from_steps=0"]
+
+
 def robot_env(*overrides, num_envs=8):
     return task_registry.make_env("go2_sata_robot", overrides=[f"env.num_envs={num_envs}", *FLAT, *overrides])
+
+
+def damping_spread(env, env_ids) -> float:
+    """The largest drawn joint damping above the MJCF's after resetting robots `env_ids`."""
+    env.reset_idx(env_ids)
+    return (env.joint_dynamics[env_ids, 0] - float(env.sim.nominal_joint_dynamics()[0])).max().item()
 
 
 def test_the_robot_task_stops_joints_where_the_go2_does_and_trains_sata_ranges():
@@ -26,7 +38,7 @@ def test_the_robot_task_stops_joints_where_the_go2_does_and_trains_sata_ranges()
 
 
 def test_joint_models_are_drawn_per_robot_at_reset_into_the_model_fields():
-    env = robot_env("growth.fixed_G=1.0")
+    env = robot_env("growth.fixed_G=1.0", *LAST_STAGE)
     sim, dof = env.sim, env.sim.dof_adr
     damping = sim.batch.expand("dof_damping")[:, dof]
     assert np.ptp(damping[:, 0]) > 0 and (damping == damping[:, :1]).all()  # robots differ; a robot's joints alike
@@ -43,9 +55,28 @@ def test_joint_models_are_drawn_per_robot_at_reset_into_the_model_fields():
 
 
 def test_joint_models_grow_from_the_mjcfs_with_g():
-    early = robot_env(num_envs=64)  # G = 0.13 at the first step
+    early = robot_env(*LAST_STAGE, num_envs=64)  # G = 0.13 at the first step
     spread = early.joint_dynamics - torch.from_numpy(early.sim.nominal_joint_dynamics()).float()
-    assert spread[:, 0].max() <= 0.13 * (2.5 - 0.01) + 1e-3
+    assert 0 < spread[:, 0].max() <= 0.13 * (2.5 - 0.01) + 1e-3
+
+
+def test_joint_models_stay_the_mjcfs_until_their_stage_and_open_over_its_ramp():
+    env = robot_env("growth.fixed_G=1.0", "domain_rand.joint_dynamics.ramp_start_steps=4",
+                    "domain_rand.joint_dynamics.ramp_steps=8", num_envs=64)
+    robots = torch.arange(64)
+    env.policy_step = 3
+    assert damping_spread(env, robots) == pytest.approx(0.0, abs=1e-6)
+    env.policy_step = 8  # halfway through the ramp
+    assert 0.6 < damping_spread(env, robots) <= 0.5 * (2.5 - 0.01) + 1e-3
+    env.policy_step = 20
+    assert damping_spread(env, robots) > 0.5 * (2.5 - 0.01)
+
+
+def test_go2_sata_robot_randomizes_its_joints_and_ends_episodes_at_the_trained_range_from_iteration_600():
+    cfg = task_registry.get_env_cfg("go2_sata_robot")
+    joints = cfg.domain_rand.joint_dynamics
+    assert cfg.asset.termination_from_steps == joints.ramp_start_steps == 600 * 24
+    assert joints.ramp_start_steps + joints.ramp_steps == 900 * 24
 
 
 def test_nominal_evaluation_keeps_the_mjcfs_joints():
@@ -59,13 +90,34 @@ def test_bad_joint_model_ranges_are_a_config_error():
         robot_env("domain_rand.joint_dynamics.damping_range=[1.0,0.5]")
 
 
-def test_the_termination_margin_past_the_trained_range_shrinks_to_its_value_as_g_grows():
-    env = robot_env("growth.fixed_G=0.5", "domain_rand.joint_dynamics.randomize=false", num_envs=2)
-    env.sim.qpos[:, 7 + FRONT_THIGH] = 1.5 + 0.3  # past the trained range, inside the G = 0.5 margin (0.6 rad)
+def thigh_held_past_the_trained_range(env, by: float) -> None:
+    env.sim.qpos[:, 7 + FRONT_THIGH] = 1.5 + by
     env._refresh_state()
     env.step_dt = env.cfg.sim.dt * env.hold_substeps
+
+
+def test_the_termination_margin_past_the_trained_range_shrinks_to_its_value_as_g_grows():
+    env = robot_env("growth.fixed_G=0.5", "domain_rand.joint_dynamics.randomize=false", *LAST_STAGE, num_envs=2)
+    thigh_held_past_the_trained_range(env, 0.3)  # inside the G = 0.5 margin (0.6 rad)
     env.check_termination()
     assert not env.termination_flags["joint_limit"].any()
     env.cfg.growth.fixed_G = 1.0  # margin 0.15 rad
     env.check_termination()
     assert env.termination_flags["joint_limit"].all()
+
+
+def test_a_joint_past_the_trained_range_ends_no_episode_before_the_terminations_stage():
+    env = robot_env("growth.fixed_G=1.0", "domain_rand.joint_dynamics.randomize=false",
+                    "asset.termination_from_steps=5", num_envs=2)
+    thigh_held_past_the_trained_range(env, 0.5)  # past the full-capacity margin (0.15 rad)
+    env.policy_step = 4
+    env.check_termination()
+    assert not env.termination_flags["joint_limit"].any()
+    env.policy_step = 5
+    env.check_termination()
+    assert env.termination_flags["joint_limit"].all()
+
+
+def test_a_negative_stage_step_is_a_config_error():
+    with pytest.raises(ConfigError, match="asset.termination_from_steps count policy steps"):
+        robot_env("asset.termination_from_steps=-1")

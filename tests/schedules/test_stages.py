@@ -1,4 +1,5 @@
-"""The turning stage: the paper's yaw weight and commands until its step, the turning ones from it, on resume too."""
+"""The turning stage: the paper's yaw weight and commands until its step, the turning ones from it, on resume too;
+ramps; evaluation in the last stage."""
 
 import pytest
 import torch
@@ -42,6 +43,12 @@ def test_go2_sata_robot_turns_from_iteration_600_and_its_latency_ramps_in_to_900
     assert cfg.latency.ramp_start_steps + cfg.latency.ramp_steps == 900 * 24
 
 
+def test_a_ramp_is_nothing_before_its_start_and_all_from_its_end():
+    from legged_gym.schedules import ramp_fraction
+    assert [ramp_fraction(step, 4, 8) for step in (0, 4, 8, 12, 20)] == [0.0, 0.0, 0.5, 1.0, 1.0]
+    assert ramp_fraction(4, 4, 0) == 1.0 and ramp_fraction(3, 4, 0) == 0.0
+
+
 def test_a_turning_stage_without_a_yaw_reward_is_a_clear_error(make_env):
     with pytest.raises(ConfigError, match="tracking_yaw = 0"):
         make_env("turning.from_steps=3", "rewards.scales.tracking_yaw=0")
@@ -54,3 +61,5 @@ def test_evaluation_runs_go2_sata_robot_in_its_last_stage_with_its_whole_latency
     assert env_cfg.rewards.scales.tracking_yaw == 25.0 and env_cfg.commands.min_lin_vel_norm == 0.25
     assert env_cfg.turning.from_steps == 0 and env_cfg.latency.ramp_start_steps == 0
     assert tuple(env_cfg.latency.substeps) == (0, 5) and env_cfg.latency.ramp_steps == 0
+    joints = env_cfg.domain_rand.joint_dynamics
+    assert joints.ramp_start_steps == joints.ramp_steps == 0 and env_cfg.asset.termination_from_steps == 0

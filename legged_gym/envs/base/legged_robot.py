@@ -20,7 +20,7 @@ from tensordict import TensorDict
 
 from legged_gym.actuators import make_actuator, ramped_upper
 from legged_gym.envs.base.legged_robot_config import LeggedRobotCfg
-from legged_gym.schedules import Growth, in_turning_stage
+from legged_gym.schedules import Growth, in_turning_stage, ramp_fraction
 from legged_gym.sim.batch_sim import BatchSim, build_spec, compile_spec, joint_ranges_of, motor_joints
 from legged_gym.sim.terrain import Terrain
 from legged_gym.utils.errors import ConfigError
@@ -152,7 +152,8 @@ class LeggedRobot:
         self.sim.randomize(self.cfg.asset.base_body, self.added_mass, offset, links, link_dm, self.friction)
 
     def _draw_joint_dynamics(self, env_ids: torch.Tensor) -> None:
-        """New joints for robots `env_ids` (`domain_rand.joint_dynamics`): between the MJCF's and U(range), by G."""
+        """New joints for robots `env_ids` (`domain_rand.joint_dynamics`): between the MJCF's and U(range), by G
+        times the share of the ranges' ramp done."""
         jd = self.cfg.domain_rand.joint_dynamics
         if not jd.randomize or len(env_ids) == 0:
             return
@@ -162,7 +163,8 @@ class LeggedRobot:
                               f"damping, friction and armature >= 0; got {ranges.tolist()}.")
         drawn = ranges[:, 0] + torch.rand(len(env_ids), 4, generator=self.gen) * (ranges[:, 1] - ranges[:, 0])
         nominal = torch.from_numpy(self.sim.nominal_joint_dynamics()).float()
-        self.joint_dynamics[env_ids] = nominal + (drawn - nominal) * self.G
+        opened = self.G * ramp_fraction(self.policy_step, jd.ramp_start_steps, jd.ramp_steps)
+        self.joint_dynamics[env_ids] = nominal + (drawn - nominal) * opened
         self.sim.set_joint_dynamics(env_ids.numpy(), self.joint_dynamics[env_ids].double().numpy())
 
     @staticmethod
@@ -236,11 +238,15 @@ class LeggedRobot:
 
     def _check_schedules(self) -> None:
         """Clear errors for the schedule settings a user can get wrong."""
-        lat, turning = self.cfg.latency, self.cfg.turning
-        if min(lat.ramp_steps, lat.ramp_start_steps, turning.from_steps) < 0:
-            raise ConfigError(f"latency.ramp_steps, latency.ramp_start_steps and turning.from_steps count policy "
-                              f"steps (0: none), got {lat.ramp_steps}, {lat.ramp_start_steps} and "
-                              f"{turning.from_steps}.")
+        lat, turning, joints = self.cfg.latency, self.cfg.turning, self.cfg.domain_rand.joint_dynamics
+        steps = {"latency.ramp_steps": lat.ramp_steps, "latency.ramp_start_steps": lat.ramp_start_steps,
+                 "turning.from_steps": turning.from_steps, "asset.termination_from_steps":
+                 self.cfg.asset.termination_from_steps, "domain_rand.joint_dynamics.ramp_steps": joints.ramp_steps,
+                 "domain_rand.joint_dynamics.ramp_start_steps": joints.ramp_start_steps}
+        negative = {name: n for name, n in steps.items() if n < 0}
+        if negative:
+            raise ConfigError(f"{', '.join(negative)} count policy steps (0: none), got "
+                              f"{', '.join(str(n) for n in negative.values())}.")
         if turning.from_steps and "tracking_yaw" not in self.reward_functions:
             raise ConfigError("turning.from_steps sets the tracking-yaw weight, but this task has none "
                               "(rewards.scales.tracking_yaw = 0); give it one or set turning.from_steps=0.")
@@ -374,7 +380,8 @@ class LeggedRobot:
         outside = ((self.dof_pos < self.dof_limits[:, 0] - margin) | (self.dof_pos > self.dof_limits[:, 1] + margin)).any(1)
         substeps = round(self.step_dt / self.cfg.sim.dt)
         self.beyond_substeps = torch.where(outside, self.beyond_substeps + substeps, 0)
-        beyond = outside & (self.beyond_substeps >= self.hold_substeps)
+        ends = self.policy_step >= self.cfg.asset.termination_from_steps
+        beyond = outside & (self.beyond_substeps >= self.hold_substeps) & ends
         self.time_out_buf = self.episode_length_buf >= self.max_episode_length
         self.termination_flags = {"flipped": flipped, "joint_limit": beyond, "diverged": self.diverged,
                                   "time_out": self.time_out_buf}

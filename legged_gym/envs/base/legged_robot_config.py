@@ -52,6 +52,7 @@ class AssetCfg:
     # full capacity. With mechanical stops, the first policies' random torques swing joints through and past
     # the trained range: even 1.2 rad past it ended 98 % of episodes within 0.6 s (measured, 256 robots)
     termination_margin_grows: bool = False
+    termination_from_steps: int = 0  # policy steps into the run before a joint held past the range ends episodes
     soft_limit_fraction: float = 0.9  # soft limits: this share of the range about its middle
     # False (the paper): the ranges above are the joints' hard stops. True: the joints stop where the MJCF's
     # do (the Go2's mechanical ranges) and the ranges above are the trained range, which only the soft-limit
@@ -98,6 +99,10 @@ class JointDynamicsCfg:
     friction_range: tuple[float, float] = (0.0, 0.3)  # [N m]
     armature_range: tuple[float, float] = (0.005, 0.02)  # [kg m^2]
     motor_strength_range: tuple[float, float] = (0.9, 1.1)
+    # policy steps into the run before the ranges start to open from the MJCF's, and over which they open
+    # (a draw's spread is G x the ramp's share); 0 and 0: open from the first step
+    ramp_start_steps: int = 0
+    ramp_steps: int = 0
 
 
 @dataclass
