@@ -69,8 +69,8 @@ class Go2SataLatencyCfg(Go2SataFastTurningCfg):
 
 
 # go2_sata_robot's stages, as the hand-made recipe had them: go2_sata_fast's world until iteration 600 (24 policy
-# steps each), then turning in place, the joint-limit termination, and the 0-25 ms latency and the joint
-# randomization, both ramped in to iteration 900
+# steps each), then turning in place, the Go2's joint stops, the joint-limit termination, and the 0-25 ms latency
+# and the joint randomization, both ramped in to iteration 900
 ROBOT_STAGE_STEPS = 600 * 24
 ROBOT_RAMP_STEPS = 300 * 24
 
@@ -82,12 +82,12 @@ class Go2SataRobotCfg(Go2SataLatencyCfg):
     25, linear commands under 0.25 m/s pure turns; from the first iteration they kept a from-scratch run lying
     down, `schedules/stages.py`); 0-25 ms of actuation latency, ramped in over iterations 600-900; the Hill
     stage on the motor drivers (`actuator.hill_on_motor`: the torque request and its damping gain are late,
-    the damping meets the joint velocity of the moment, docs/latency.md); the Go2's mechanical joint stops,
-    SATA's ranges kept as the trained range (the soft-limit penalty throughout; from iteration 600 an episode
-    ends 0.15 rad / G^2 past them, 0.15 rad at full capacity); randomized joints (damping, friction loss,
-    armature, motor strength), ramped in over iterations 600-900 (from the first iteration, they and the
-    termination kept three runs lying down); and ground friction from 0.4 (Unitree's simulator gives the
-    Go2's feet 0.4; the paper's range starts at 0.5)."""
+    the damping meets the joint velocity of the moment, docs/latency.md); from iteration 600 the Go2's
+    mechanical joint stops, SATA's ranges kept as the trained range (the soft-limit penalty; an episode ends
+    0.15 rad / G^2 past them, 0.15 rad at full capacity), and randomized joints (damping, friction loss,
+    armature, motor strength), ramped in over iterations 600-900 (from the first iteration, the robot side
+    kept four runs lying down: SATA's stops are what the weak early robot stands up against); and ground
+    friction from 0.4 (Unitree's simulator gives the Go2's feet 0.4; the paper's range starts at 0.5)."""
     rewards: RewardsCfg = field(default_factory=RewardsCfg)
     commands: CommandsCfg = field(default_factory=CommandsCfg)
     turning: TurningStageCfg = field(default_factory=lambda: TurningStageCfg(from_steps=ROBOT_STAGE_STEPS))
@@ -96,7 +96,8 @@ class Go2SataRobotCfg(Go2SataLatencyCfg):
                                                                    ramp_steps=ROBOT_RAMP_STEPS))
     asset: AssetCfg = field(default_factory=lambda: AssetCfg(mechanical_stops=True, termination_margin=0.15,
                                                              termination_margin_grows=True,
-                                                             termination_from_steps=ROBOT_STAGE_STEPS))
+                                                             termination_from_steps=ROBOT_STAGE_STEPS,
+                                                             mechanical_stops_from_steps=ROBOT_STAGE_STEPS))
     domain_rand: DomainRandCfg = field(default_factory=lambda: DomainRandCfg(
         friction_range=(0.4, 1.25), joint_dynamics=JointDynamicsCfg(
             randomize=True, ramp_start_steps=ROBOT_STAGE_STEPS, ramp_steps=ROBOT_RAMP_STEPS)))

@@ -1,10 +1,11 @@
 """Training stages after the first: what changes at a given policy step of a run.
 
 go2_sata_robot's robot side starts with the turning stage: until then the robot learns to stand and walk as
-go2_sata_fast does (with the Go2's mechanical stops and the soft-limit penalty), and from then on its joints are
-randomized (`domain_rand.joint_dynamics.ramp_start_steps`, opened over `ramp_steps`) and a joint held past the
-trained range ends its episode (`asset.termination_from_steps`). With both from the first iteration three
-from-scratch runs lay on the ground to iteration 300-500 (docs/training.md).
+go2_sata_fast does, against SATA's joint stops, and from then on its joints stop where the Go2's do
+(`asset.mechanical_stops_from_steps`), are randomized (`domain_rand.joint_dynamics.ramp_start_steps`, opened over
+`ramp_steps`), and a joint held past the trained range ends its episode (`asset.termination_from_steps`). With
+the robot side from the first iteration four from-scratch runs lay on the ground to iteration 300-500
+(docs/training.md).
 
 The turning stage is go2_sata_robot's: the hand-made recipe trained go2_sata_fast (the paper's reward and
 commands) to iteration 600 and only then go2_sata_fast_turning's yaw weight and pure turns; the turning
@@ -43,7 +44,7 @@ def final_stage(env_cfg) -> None:
     to enter."""
     joints = env_cfg.domain_rand.joint_dynamics
     joints.ramp_start_steps = joints.ramp_steps = 0
-    env_cfg.asset.termination_from_steps = 0
+    env_cfg.asset.termination_from_steps = env_cfg.asset.mechanical_stops_from_steps = 0
     turning = env_cfg.turning
     if turning.from_steps:
         env_cfg.rewards.scales.tracking_yaw = turning.tracking_yaw

@@ -152,6 +152,7 @@ class BatchSim:
         self.xfrc_applied = self.batch.bind("xfrc_applied")  # (num_envs, nbody, 6) [force, torque], world frame
         self.qpos_adr = np.array([model.joint(n).qposadr[0] for n in joint_names])
         self.dof_adr = np.array([model.joint(n).dofadr[0] for n in joint_names])
+        self.jnt_ids = np.array([model.joint(n).id for n in joint_names])
         # the state is read as qpos[7:] / qvel[6:] in motor order: the free joint first, then the motors' joints
         if not np.array_equal(self.qpos_adr, np.arange(7, 7 + len(joint_names))):
             raise ConfigError("The MJCF must have a free joint first and its motors in kinematic-tree joint order.")
@@ -188,6 +189,10 @@ class BatchSim:
         ground = m.pair_geom1 == m.geom(FLOOR).id  # a ceiling keeps its own friction
         pair_friction[:, ground, 0:2] = friction[:, None, None]
         self.batch.set_const()
+
+    def set_stops(self, ranges: np.ndarray) -> None:
+        """Every simulation's motor joints stop at (njoints, 2) `ranges` [rad] (the model's own: its MJCF's)."""
+        self.batch.expand("jnt_range")[:, self.jnt_ids] = ranges
 
     def nominal_joint_dynamics(self) -> np.ndarray:
         """(4,) the model's damping, friction loss, armature and motor strength (gear) of the first motor joint."""

@@ -15,7 +15,7 @@ FRONT_THIGH = 1  # FL_thigh_joint in motor order
 
 # go2_sata_robot's last stage: its joints randomized and the joint-limit termination on from the first step
 LAST_STAGE = ["domain_rand.joint_dynamics.ramp_start_steps=0", "domain_rand.joint_dynamics.ramp_steps=0",
-              "asset.termination_from_steps=0"]
+              "asset.termination_from_steps=0", "asset.mechanical_stops_from_steps=0"]
 
 
 def robot_env(*overrides, num_envs=8):
@@ -28,13 +28,40 @@ def damping_spread(env, env_ids) -> float:
     return (env.joint_dynamics[env_ids, 0] - float(env.sim.nominal_joint_dynamics()[0])).max().item()
 
 
+def stops(env) -> np.ndarray:
+    """(num_envs, 2) where each robot's front thigh stops now."""
+    return env.sim.batch.expand("jnt_range")[:, 1 + FRONT_THIGH]
+
+
 def test_the_robot_task_stops_joints_where_the_go2_does_and_trains_sata_ranges():
-    env = robot_env()
+    env = robot_env(*LAST_STAGE)
     assert env.sim.model.jnt_range[1 + FRONT_THIGH].tolist() == pytest.approx([-1.5708, 3.4907])  # the MJCF's
+    assert np.allclose(stops(env), [-1.5708, 3.4907], atol=1e-4)
     assert env.dof_limits[FRONT_THIGH].tolist() == pytest.approx([0.0, 1.5])  # SATA's, the penalty's and the end's
     paper = task_registry.make_env("go2_sata", overrides=["env.num_envs=2", *FLAT])
     assert paper.sim.model.jnt_range[1 + FRONT_THIGH].tolist() == pytest.approx([0.0, 1.5])  # a hard stop there
     assert torch.equal(paper.dof_limits, env.dof_limits) and torch.equal(paper.mechanical_limits, env.mechanical_limits)
+
+
+def test_satas_stops_hold_until_their_stage_and_the_go2s_from_it_on_resume_too():
+    env = robot_env("asset.mechanical_stops_from_steps=2", "domain_rand.joint_dynamics.randomize=false")
+    assert np.allclose(stops(env), [0.0, 1.5])
+    push_back = torch.zeros(env.num_envs, env.num_actions)
+    push_back[:, FRONT_THIGH] = 10.0  # full activation towards the rear: the thigh to its upper stop
+    env.step(push_back)
+    assert np.allclose(stops(env), [0.0, 1.5])
+    env.step(push_back)
+    assert np.allclose(stops(env), [-1.5708, 3.4907], atol=1e-4)
+    for _ in range(60):
+        env.step(push_back)
+    assert (env.dof_pos[:, FRONT_THIGH] > 1.5 + 0.2).all()  # past SATA's range, where the Go2 lets it go
+    resumed = robot_env("asset.mechanical_stops_from_steps=2", "domain_rand.joint_dynamics.randomize=false")
+    resumed.load_state_dict(env.state_dict())
+    assert np.allclose(stops(resumed), [-1.5708, 3.4907], atol=1e-4)
+    before = robot_env("asset.mechanical_stops_from_steps=1000", "domain_rand.joint_dynamics.randomize=false")
+    for _ in range(62):
+        before.step(push_back)
+    assert (before.dof_pos[:, FRONT_THIGH] < 1.5 + 0.05).all()  # SATA's stop holds it
 
 
 def test_joint_models_are_drawn_per_robot_at_reset_into_the_model_fields():
@@ -72,10 +99,10 @@ def test_joint_models_stay_the_mjcfs_until_their_stage_and_open_over_its_ramp():
     assert damping_spread(env, robots) > 0.5 * (2.5 - 0.01)
 
 
-def test_go2_sata_robot_randomizes_its_joints_and_ends_episodes_at_the_trained_range_from_iteration_600():
+def test_go2_sata_robot_gets_the_go2s_stops_random_joints_and_the_joint_limit_end_from_iteration_600():
     cfg = task_registry.get_env_cfg("go2_sata_robot")
-    joints = cfg.domain_rand.joint_dynamics
-    assert cfg.asset.termination_from_steps == joints.ramp_start_steps == 600 * 24
+    joints, asset = cfg.domain_rand.joint_dynamics, cfg.asset
+    assert asset.termination_from_steps == asset.mechanical_stops_from_steps == joints.ramp_start_steps == 600 * 24
     assert joints.ramp_start_steps + joints.ramp_steps == 900 * 24
 
 

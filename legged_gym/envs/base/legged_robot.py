@@ -75,6 +75,7 @@ class LeggedRobot:
         self.actuator.set_torque_limit(self.growth.tau_limit)
         self._prepare_reward_functions()
         self._check_schedules()
+        self._enter_stages()
         self.reset_idx(torch.arange(self.num_envs))
         self._refresh_state()
         self.compute_observations()
@@ -241,7 +242,8 @@ class LeggedRobot:
         lat, turning, joints = self.cfg.latency, self.cfg.turning, self.cfg.domain_rand.joint_dynamics
         steps = {"latency.ramp_steps": lat.ramp_steps, "latency.ramp_start_steps": lat.ramp_start_steps,
                  "turning.from_steps": turning.from_steps, "asset.termination_from_steps":
-                 self.cfg.asset.termination_from_steps, "domain_rand.joint_dynamics.ramp_steps": joints.ramp_steps,
+                 self.cfg.asset.termination_from_steps, "asset.mechanical_stops_from_steps":
+                 self.cfg.asset.mechanical_stops_from_steps, "domain_rand.joint_dynamics.ramp_steps": joints.ramp_steps,
                  "domain_rand.joint_dynamics.ramp_start_steps": joints.ramp_start_steps}
         negative = {name: n for name, n in steps.items() if n < 0}
         if negative:
@@ -252,11 +254,15 @@ class LeggedRobot:
                               "(rewards.scales.tracking_yaw = 0); give it one or set turning.from_steps=0.")
 
     def _enter_stages(self) -> None:
-        """The turning stage's yaw weight and command rule, once the run has reached it (`turning.from_steps`)."""
-        turning = self.cfg.turning
+        """The stages the run has reached: the turning stage's yaw weight and command rule (`turning.from_steps`),
+        the MJCF's joint stops in place of SATA's ranges (`asset.mechanical_stops_from_steps`)."""
+        turning, asset = self.cfg.turning, self.cfg.asset
         if in_turning_stage(turning, self.policy_step):
             self.reward_scales["tracking_yaw"] = turning.tracking_yaw * self.cfg.rewards.dt
             self.min_lin_vel_norm = turning.min_lin_vel_norm
+        if asset.mechanical_stops:
+            mechanical = self.policy_step >= asset.mechanical_stops_from_steps
+            self.sim.set_stops((self.mechanical_limits if mechanical else self.dof_limits).double().numpy())
 
     # ----- rsl-rl VecEnv ---------------------------------------------------------------------
     def get_observations(self) -> TensorDict:
@@ -270,7 +276,7 @@ class LeggedRobot:
         self.actuator.set_torque_limit(self.growth.tau_limit)
         substeps = self.growth.substeps()
         self.policy_step += 1
-        if self.policy_step == self.cfg.turning.from_steps:
+        if self.policy_step in (self.cfg.turning.from_steps, self.cfg.asset.mechanical_stops_from_steps):
             self._enter_stages()
         diverged = np.zeros(self.num_envs, dtype=bool)
         for _ in range(substeps):

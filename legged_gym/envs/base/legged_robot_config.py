@@ -58,6 +58,9 @@ class AssetCfg:
     # do (the Go2's mechanical ranges) and the ranges above are the trained range, which only the soft-limit
     # penalty and the termination enforce, so that a joint past them is something the policy has met
     mechanical_stops: bool = False
+    # policy steps into the run before the joints stop where the MJCF's do; until then SATA's ranges are the stops
+    # as in the paper, and the robot learns to stand up with them (0: the MJCF's from the first step)
+    mechanical_stops_from_steps: int = 0
 
 
 @dataclass
