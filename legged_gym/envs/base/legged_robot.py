@@ -239,11 +239,13 @@ class LeggedRobot:
 
     def _check_schedules(self) -> None:
         """Clear errors for the schedule settings a user can get wrong."""
-        lat, turning, joints = self.cfg.latency, self.cfg.turning, self.cfg.domain_rand.joint_dynamics
+        lat, turning, asset = self.cfg.latency, self.cfg.turning, self.cfg.asset
+        joints = self.cfg.domain_rand.joint_dynamics
         steps = {"latency.ramp_steps": lat.ramp_steps, "latency.ramp_start_steps": lat.ramp_start_steps,
-                 "turning.from_steps": turning.from_steps, "asset.termination_from_steps":
-                 self.cfg.asset.termination_from_steps, "asset.mechanical_stops_from_steps":
-                 self.cfg.asset.mechanical_stops_from_steps, "domain_rand.joint_dynamics.ramp_steps": joints.ramp_steps,
+                 "turning.from_steps": turning.from_steps,
+                 "asset.termination_from_steps": asset.termination_from_steps,
+                 "asset.mechanical_stops_from_steps": asset.mechanical_stops_from_steps,
+                 "domain_rand.joint_dynamics.ramp_steps": joints.ramp_steps,
                  "domain_rand.joint_dynamics.ramp_start_steps": joints.ramp_start_steps}
         negative = {name: n for name, n in steps.items() if n < 0}
         if negative:
