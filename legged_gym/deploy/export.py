@@ -135,6 +135,7 @@ def joint_dynamics_entry(env) -> dict:
     if jd.randomize:
         entry["ranges"] = {"damping": list(jd.damping_range), "friction_loss": list(jd.friction_range),
                            "armature": list(jd.armature_range), "motor_strength": list(jd.motor_strength_range)}
+        entry["damping_draw"] = "log-uniform" if jd.log_damping else "uniform"
     return entry
 
 

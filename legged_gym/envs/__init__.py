@@ -78,14 +78,14 @@ ROBOT_RAMP_STEPS = 300 * 24
 @dataclass
 class Go2SataRobotCfg(Go2SataLatencyCfg):
     """The policy for a real Go2, the whole recipe from random weights (issue 37): go2_sata_fast's growth; the
-    paper's reward and commands until iteration 600, then go2_sata_turning's (`turning`: tracking-yaw weight
-    25, linear commands under 0.25 m/s pure turns; from the first iteration they kept a from-scratch run lying
+    paper's reward and commands until iteration 600, then go2_sata_turning's (`turning`: linear commands under
+    0.25 m/s pure turns, their tracking-yaw weight 25; from the first iteration they kept a from-scratch run lying
     down, `schedules/stages.py`); 0-25 ms of actuation latency, ramped in over iterations 600-900; the Hill
     stage on the motor drivers (`actuator.hill_on_motor`: the torque request and its damping gain are late,
     the damping meets the joint velocity of the moment, docs/latency.md); from iteration 600 the Go2's
     mechanical joint stops, SATA's ranges kept as the trained range (the soft-limit penalty; an episode ends
-    0.15 rad / G^2 past them, 0.15 rad at full capacity), and randomized joints (damping, friction loss,
-    armature, motor strength), ramped in over iterations 600-900 (from the first iteration, the robot side
+    0.15 rad / G^2 past them, 0.15 rad at full capacity), and randomized joints (damping, log-uniform, friction
+    loss, armature, motor strength), ramped in over iterations 600-900 (from the first iteration, the robot side
     kept four runs lying down: SATA's stops are what the weak early robot stands up against); and ground
     friction from 0.4 (Unitree's simulator gives the Go2's feet 0.4; the paper's range starts at 0.5)."""
     rewards: RewardsCfg = field(default_factory=RewardsCfg)
@@ -100,7 +100,7 @@ class Go2SataRobotCfg(Go2SataLatencyCfg):
                                                              mechanical_stops_from_steps=ROBOT_STAGE_STEPS))
     domain_rand: DomainRandCfg = field(default_factory=lambda: DomainRandCfg(
         friction_range=(0.4, 1.25), joint_dynamics=JointDynamicsCfg(
-            randomize=True, ramp_start_steps=ROBOT_STAGE_STEPS, ramp_steps=ROBOT_RAMP_STEPS)))
+            randomize=True, log_damping=True, ramp_start_steps=ROBOT_STAGE_STEPS, ramp_steps=ROBOT_RAMP_STEPS)))
 
 
 # the hand-made recipe's std handling: the paper's entropy bonus while the robot learns to stand and walk, none in

@@ -22,7 +22,10 @@ class TurningStageCfg:
     # policy steps into the run from which the robot is taught to turn in place; 0: no stage (the task's own
     # reward and commands throughout)
     from_steps: int = 0
-    tracking_yaw: float = 25.0  # the tracking-yaw weight from then on (go2_sata_turning's)
+    # the tracking-yaw weight of pure turns from then on (go2_sata_turning's); commands with a linear part keep
+    # the task's: with 25 on every command a from-scratch go2_sata_robot stood still when asked for 1.5 m/s
+    # (docs/training.md)
+    tracking_yaw: float = 25.0
     min_lin_vel_norm: float = 0.25  # [m/s] and linear commands below this become pure turns
 
 
@@ -40,13 +43,13 @@ def ramp_fraction(step: int, start: int, steps: int) -> float:
 
 def final_stage(env_cfg) -> None:
     """A task's config as its training ends (evaluation, fitting and deployment run there): its turning stage's
-    weight and command rule in place, the joint ranges open and the joint-limit termination on, no stage left
-    to enter."""
+    pure-turn weight and command rule in place, the joint ranges open and the joint-limit termination on, no stage
+    left to enter."""
     joints = env_cfg.domain_rand.joint_dynamics
     joints.ramp_start_steps = joints.ramp_steps = 0
     env_cfg.asset.termination_from_steps = env_cfg.asset.mechanical_stops_from_steps = 0
     turning = env_cfg.turning
     if turning.from_steps:
-        env_cfg.rewards.scales.tracking_yaw = turning.tracking_yaw
+        env_cfg.rewards.pure_turn_tracking_yaw = turning.tracking_yaw
         env_cfg.commands.min_lin_vel_norm = turning.min_lin_vel_norm
         turning.from_steps = 0

@@ -115,6 +115,20 @@ def test_nominal_evaluation_keeps_the_mjcfs_joints():
 def test_bad_joint_model_ranges_are_a_config_error():
     with pytest.raises(ConfigError, match="domain_rand.joint_dynamics"):
         robot_env("domain_rand.joint_dynamics.damping_range=[1.0,0.5]")
+    with pytest.raises(ConfigError, match="log_damping"):
+        robot_env("domain_rand.joint_dynamics.damping_range=[0,2]", *LAST_STAGE)
+
+
+def test_go2_sata_robot_draws_the_damping_log_uniformly_and_the_rest_uniformly():
+    env = robot_env(*LAST_STAGE)
+    jd = env.cfg.domain_rand.joint_dynamics
+    damping, friction = env._joint_draw(jd, 20000)[:, :2].T
+    assert damping.min() >= 0.01 and damping.max() <= 2.5
+    assert damping.median().item() == pytest.approx((0.01 * 2.5) ** 0.5, rel=0.05)  # the geometric mean
+    assert (damping < 0.1).float().mean().item() == pytest.approx(np.log(10) / np.log(250), abs=0.02)
+    assert friction.median().item() == pytest.approx(0.15, abs=0.01)
+    jd.log_damping = False
+    assert env._joint_draw(jd, 20000)[:, 0].median().item() == pytest.approx((0.01 + 2.5) / 2, rel=0.05)
 
 
 def thigh_held_past_the_trained_range(env, by: float) -> None:

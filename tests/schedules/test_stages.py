@@ -1,5 +1,5 @@
-"""The turning stage: the paper's yaw weight and commands until its step, the turning ones from it, on resume too;
-ramps; evaluation in the last stage."""
+"""The turning stage: the paper's yaw weight and commands until its step, from it pure turns and their own yaw
+weight, on resume too; ramps; evaluation in the last stage."""
 
 import pytest
 import torch
@@ -17,23 +17,31 @@ def short_lin_commands(env) -> float:
     return ((norm > 0) & (norm < 0.25)).float().mean().item()
 
 
-def test_the_turning_stage_switches_the_yaw_weight_and_the_commands_at_its_step_and_a_resume_keeps_it(make_env):
+def pure_turn_yaw_weights(env) -> tuple[set, set]:
+    """The tracking-yaw weights (x dt) of fresh pure turns and of fresh commands with a linear part."""
+    env._resample_commands(torch.arange(env.num_envs))
+    scale = torch.as_tensor(env._reward_scale("tracking_yaw")).expand(env.num_envs)
+    pure = (env.commands[:, :2] == 0).all(1)
+    return {round(x / DT, 6) for x in scale[pure].tolist()}, {round(x / DT, 6) for x in scale[~pure].tolist()}
+
+
+def test_the_turning_stage_pays_pure_turns_its_yaw_weight_from_its_step_and_a_resume_keeps_it(make_env):
     env = make_env("turning.from_steps=3", "growth.fixed_G=1.0", num_envs=256)
-    assert env.reward_scales["tracking_yaw"] == pytest.approx(5 * DT) and short_lin_commands(env) > 0.02
+    assert pure_turn_yaw_weights(env) == (set(), {5.0}) and short_lin_commands(env) > 0.02
     for _ in range(2):
         env.step(torch.zeros(env.num_envs, env.num_actions))
-    assert env.reward_scales["tracking_yaw"] == pytest.approx(5 * DT)  # step 2 of 3
+    assert pure_turn_yaw_weights(env) == (set(), {5.0})  # step 2 of 3
     env.step(torch.zeros(env.num_envs, env.num_actions))
-    assert env.reward_scales["tracking_yaw"] == pytest.approx(25 * DT) and short_lin_commands(env) == 0.0
+    assert pure_turn_yaw_weights(env) == ({25.0}, {5.0}) and short_lin_commands(env) == 0.0
     resumed = make_env("turning.from_steps=3", "growth.fixed_G=1.0", num_envs=256)
     resumed.load_state_dict(env.state_dict())
-    assert resumed.reward_scales["tracking_yaw"] == pytest.approx(25 * DT) and short_lin_commands(resumed) == 0.0
+    assert pure_turn_yaw_weights(resumed) == ({25.0}, {5.0}) and short_lin_commands(resumed) == 0.0
 
 
 def test_a_checkpoint_from_before_the_stages_resumes_at_its_latency_step(make_env):
     env = make_env("turning.from_steps=3", num_envs=2)
     env.load_state_dict({"growth": env.growth.state_dict(), "latency_step": 5})
-    assert env.policy_step == 5 and env.reward_scales["tracking_yaw"] == pytest.approx(25 * DT)
+    assert env.policy_step == 5 and env.pure_turn_yaw_scale == pytest.approx(25 * DT)
 
 
 def test_go2_sata_robot_turns_from_iteration_600_and_its_latency_ramps_in_to_900():
@@ -58,7 +66,8 @@ def test_evaluation_runs_go2_sata_robot_in_its_last_stage_with_its_whole_latency
     from legged_gym.evaluation.policies import EnvSettings, deployment_overrides
     env_cfg, train_cfg = task_registry.get_env_cfg("go2_sata_robot"), task_registry.get_train_cfg("go2_sata_robot")
     deployment_overrides(EnvSettings(), env_cfg, train_cfg, [], trained_latency=True)
-    assert env_cfg.rewards.scales.tracking_yaw == 25.0 and env_cfg.commands.min_lin_vel_norm == 0.25
+    assert env_cfg.rewards.scales.tracking_yaw == 5.0 and env_cfg.rewards.pure_turn_tracking_yaw == 25.0
+    assert env_cfg.commands.min_lin_vel_norm == 0.25
     assert env_cfg.turning.from_steps == 0 and env_cfg.latency.ramp_start_steps == 0
     assert tuple(env_cfg.latency.substeps) == (0, 5) and env_cfg.latency.ramp_steps == 0
     joints = env_cfg.domain_rand.joint_dynamics

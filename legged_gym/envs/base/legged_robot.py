@@ -153,20 +153,33 @@ class LeggedRobot:
         self.sim.randomize(self.cfg.asset.base_body, self.added_mass, offset, links, link_dm, self.friction)
 
     def _draw_joint_dynamics(self, env_ids: torch.Tensor) -> None:
-        """New joints for robots `env_ids` (`domain_rand.joint_dynamics`): between the MJCF's and U(range), by G
-        times the share of the ranges' ramp done."""
+        """New joints for robots `env_ids` (`domain_rand.joint_dynamics`): between the MJCF's and a draw over the
+        ranges, by G times the share of the ranges' ramp done."""
         jd = self.cfg.domain_rand.joint_dynamics
         if not jd.randomize or len(env_ids) == 0:
             return
-        ranges = torch.tensor([jd.damping_range, jd.friction_range, jd.armature_range, jd.motor_strength_range])
-        if (ranges[:, 0] > ranges[:, 1]).any() or (ranges[:3, 0] < 0).any():
-            raise ConfigError(f"domain_rand.joint_dynamics ranges must be [low, high] with low <= high and "
-                              f"damping, friction and armature >= 0; got {ranges.tolist()}.")
-        drawn = ranges[:, 0] + torch.rand(len(env_ids), 4, generator=self.gen) * (ranges[:, 1] - ranges[:, 0])
+        drawn = self._joint_draw(jd, len(env_ids))
         nominal = torch.from_numpy(self.sim.nominal_joint_dynamics()).float()
         opened = self.G * ramp_fraction(self.policy_step, jd.ramp_start_steps, jd.ramp_steps)
         self.joint_dynamics[env_ids] = nominal + (drawn - nominal) * opened
         self.sim.set_joint_dynamics(env_ids.numpy(), self.joint_dynamics[env_ids].double().numpy())
+
+    def _joint_draw(self, jd, n: int) -> torch.Tensor:
+        """n uniform draws of (damping, friction loss, armature, motor strength) over their ranges, the damping
+        log-uniform with `log_damping`."""
+        ranges = torch.tensor([jd.damping_range, jd.friction_range, jd.armature_range, jd.motor_strength_range])
+        if (ranges[:, 0] > ranges[:, 1]).any() or (ranges[:3, 0] < 0).any():
+            raise ConfigError(f"domain_rand.joint_dynamics ranges must be [low, high] with low <= high and "
+                              f"damping, friction and armature >= 0; got {ranges.tolist()}.")
+        if jd.log_damping and ranges[0, 0] <= 0:
+            raise ConfigError(f"domain_rand.joint_dynamics.log_damping draws the damping log-uniformly, so its "
+                              f"range must start above 0; got {ranges[0].tolist()}.")
+        if jd.log_damping:
+            ranges[0] = ranges[0].log()
+        drawn = ranges[:, 0] + torch.rand(n, 4, generator=self.gen) * (ranges[:, 1] - ranges[:, 0])
+        if jd.log_damping:
+            drawn[:, 0] = drawn[:, 0].exp()
+        return drawn
 
     @staticmethod
     def _latency_range(substeps) -> tuple[int, int]:
@@ -187,6 +200,7 @@ class LeggedRobot:
             self.reward_scales[name] = weight * self.cfg.rewards.dt
             self.reward_functions[name] = fn
         self.episode_sums = {name: torch.zeros(self.num_envs) for name in self.reward_scales}
+        self.pure_turn_yaw_scale = self.cfg.rewards.pure_turn_tracking_yaw * self.cfg.rewards.dt
 
     # ----- state ----------------------------------------------------------------------------
     def _refresh_state(self) -> None:
@@ -256,11 +270,12 @@ class LeggedRobot:
                               "(rewards.scales.tracking_yaw = 0); give it one or set turning.from_steps=0.")
 
     def _enter_stages(self) -> None:
-        """The stages the run has reached: the turning stage's yaw weight and command rule (`turning.from_steps`),
+        """The stages the run has reached: the turning stage's pure-turn yaw weight and command rule
+        (`turning.from_steps`),
         the MJCF's joint stops in place of SATA's ranges (`asset.mechanical_stops_from_steps`)."""
         turning, asset = self.cfg.turning, self.cfg.asset
         if in_turning_stage(turning, self.policy_step):
-            self.reward_scales["tracking_yaw"] = turning.tracking_yaw * self.cfg.rewards.dt
+            self.pure_turn_yaw_scale = turning.tracking_yaw * self.cfg.rewards.dt
             self.min_lin_vel_norm = turning.min_lin_vel_norm
         if asset.mechanical_stops:
             mechanical = self.policy_step >= asset.mechanical_stops_from_steps
@@ -400,12 +415,21 @@ class LeggedRobot:
         self.rew_buf = torch.zeros(self.num_envs)
         self.reward_terms = {}
         for name, fn in self.reward_functions.items():
-            term = fn() * self.reward_scales[name]
+            term = fn() * self._reward_scale(name)
             self.reward_terms[name] = term
             self.rew_buf += term
             self.episode_sums[name] += term
         if self.cfg.rewards.only_positive:
             self.rew_buf.clamp_(min=0.0)
+
+    def _reward_scale(self, name: str):
+        """A term's weight x dt; for tracking yaw, per robot where pure turns have their own weight
+        (`rewards.pure_turn_tracking_yaw`, the turning stage's)."""
+        scale = self.reward_scales[name]
+        if name != "tracking_yaw" or not self.pure_turn_yaw_scale:
+            return scale
+        pure_turn = (self.commands[:, :2] == 0).all(1)
+        return torch.where(pure_turn, self.pure_turn_yaw_scale, scale)
 
     # ----- resets -----------------------------------------------------------------------------
     def reset_idx(self, env_ids: torch.Tensor) -> None:

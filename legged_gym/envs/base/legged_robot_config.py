@@ -99,6 +99,10 @@ class JointDynamicsCfg:
     capacity as pushes do; at full capacity (evaluation) it is U(range)."""
     randomize: bool = False  # False (the paper): every robot has the MJCF's joints
     damping_range: tuple[float, float] = (0.01, 2.5)  # [N m s/rad]
+    # the damping log-uniform (each decade of the range as likely) instead of uniform: the models span over two
+    # decades, and drawn uniformly four robots in five have a damping over 0.5, where walking at 1.5 m/s pays
+    # less than standing (docs/training.md)
+    log_damping: bool = False
     friction_range: tuple[float, float] = (0.0, 0.3)  # [N m]
     armature_range: tuple[float, float] = (0.005, 0.02)  # [kg m^2]
     motor_strength_range: tuple[float, float] = (0.9, 1.1)
@@ -170,6 +174,9 @@ class RewardsCfg:
     base_height_target: float = 0.3  # [m] h_t
     tracking_sharpness: float = 4.0  # phi(x) = exp(-sharpness |x|)
     only_positive: bool = False  # clip the summed reward at 0 (legged_gym's only_positive_rewards)
+    # the tracking-yaw weight of pure turns (commands with no linear part); 0: scales.tracking_yaw, as every
+    # command (the paper)
+    pure_turn_tracking_yaw: float = 0.0
 
 
 @dataclass
