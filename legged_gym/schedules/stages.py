@@ -27,6 +27,7 @@ class TurningStageCfg:
     # (docs/training.md)
     tracking_yaw: float = 25.0
     min_lin_vel_norm: float = 0.25  # [m/s] and linear commands below this become pure turns
+    pure_turn_share: float = 0.0  # and this share of all fresh commands too
 
 
 def in_turning_stage(cfg: TurningStageCfg, policy_step: int) -> bool:
@@ -52,4 +53,5 @@ def final_stage(env_cfg) -> None:
     if turning.from_steps:
         env_cfg.rewards.pure_turn_tracking_yaw = turning.tracking_yaw
         env_cfg.commands.min_lin_vel_norm = turning.min_lin_vel_norm
+        env_cfg.commands.pure_turn_share = turning.pure_turn_share
         turning.from_steps = 0

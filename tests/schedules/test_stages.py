@@ -38,6 +38,15 @@ def test_the_turning_stage_pays_pure_turns_its_yaw_weight_from_its_step_and_a_re
     assert pure_turn_yaw_weights(resumed) == ({25.0}, {5.0}) and short_lin_commands(resumed) == 0.0
 
 
+def test_the_turning_stage_makes_its_share_of_commands_pure_turns(make_env):
+    env = make_env("turning.from_steps=1", "turning.pure_turn_share=0.5", "growth.fixed_G=1.0", num_envs=512)
+    env._resample_commands(torch.arange(env.num_envs))
+    assert (env.commands[:, :2] == 0).all(1).float().mean().item() < 0.2  # before the stage: the norm rule only
+    env.step(torch.zeros(env.num_envs, env.num_actions))
+    env._resample_commands(torch.arange(env.num_envs))
+    assert 0.45 < (env.commands[:, :2] == 0).all(1).float().mean().item() < 0.65  # half, and those under 0.25 m/s
+
+
 def test_a_checkpoint_from_before_the_stages_resumes_at_its_latency_step(make_env):
     env = make_env("turning.from_steps=3", num_envs=2)
     env.load_state_dict({"growth": env.growth.state_dict(), "latency_step": 5})

@@ -69,7 +69,7 @@ class LeggedRobot:
         self._init_buffers(model)
         self.latency_range = self._latency_range(cfg.latency.substeps)
         self.policy_step = 0  # policy steps since the run's first (the latency ramp and the turning stage)
-        self.min_lin_vel_norm = cfg.commands.min_lin_vel_norm
+        self.min_lin_vel_norm, self.pure_turn_share = cfg.commands.min_lin_vel_norm, cfg.commands.pure_turn_share
         self.actuator = make_actuator(cfg.actuator, self.num_envs, torch.from_numpy(self.sim.torque_bound).float(),
                                       cfg.sim.dt, self.default_dof_pos, self.latency_range[1], self._sent_frames())
         self.actuator.set_torque_limit(self.growth.tau_limit)
@@ -276,7 +276,7 @@ class LeggedRobot:
         turning, asset = self.cfg.turning, self.cfg.asset
         if in_turning_stage(turning, self.policy_step):
             self.pure_turn_yaw_scale = turning.tracking_yaw * self.cfg.rewards.dt
-            self.min_lin_vel_norm = turning.min_lin_vel_norm
+            self.min_lin_vel_norm, self.pure_turn_share = turning.min_lin_vel_norm, turning.pure_turn_share
         if asset.mechanical_stops:
             mechanical = self.policy_step >= asset.mechanical_stops_from_steps
             self.sim.set_stops((self.mechanical_limits if mechanical else self.dof_limits).double().numpy())
@@ -392,7 +392,10 @@ class LeggedRobot:
         ranges = torch.tensor(self.command_ranges(), dtype=torch.float32)
         u = torch.rand(len(env_ids), 3, generator=self.gen)
         commands = ranges[:, 0] + u * (ranges[:, 1] - ranges[:, 0])
-        commands[commands[:, :2].norm(dim=1) < self.min_lin_vel_norm, :2] = 0.0
+        pure_turn = commands[:, :2].norm(dim=1) < self.min_lin_vel_norm
+        if self.pure_turn_share:  # drawn only then, so that other tasks' random streams stay as they were
+            pure_turn |= torch.rand(len(env_ids), generator=self.gen) < self.pure_turn_share
+        commands[pure_turn, :2] = 0.0
         self.commands[env_ids] = commands
 
     def check_termination(self) -> None:

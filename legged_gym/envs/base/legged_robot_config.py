@@ -86,6 +86,7 @@ class CommandsCfg:
     # linear commands with |(vx, vy)| below this become 0, so that exactly zero (turn in place, stand)
     # is trained; legged_gym uses 0.2, the paper's sampling has no such rule (0)
     min_lin_vel_norm: float = 0.0  # [m/s]
+    pure_turn_share: float = 0.0  # the share of fresh commands whose linear part is zeroed besides (pure turns)
 
 
 @dataclass
