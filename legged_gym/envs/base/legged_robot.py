@@ -270,9 +270,9 @@ class LeggedRobot:
                               "(rewards.scales.tracking_yaw = 0); give it one or set turning.from_steps=0.")
 
     def _enter_stages(self) -> None:
-        """The stages the run has reached: the turning stage's pure-turn yaw weight and command rule
-        (`turning.from_steps`),
-        the MJCF's joint stops in place of SATA's ranges (`asset.mechanical_stops_from_steps`)."""
+        """The stages the run has reached: the turning stage's pure-turn yaw weight and command rules
+        (`turning.from_steps`), the MJCF's joint stops in place of SATA's ranges
+        (`asset.mechanical_stops_from_steps`)."""
         turning, asset = self.cfg.turning, self.cfg.asset
         if in_turning_stage(turning, self.policy_step):
             self.pure_turn_yaw_scale = turning.tracking_yaw * self.cfg.rewards.dt

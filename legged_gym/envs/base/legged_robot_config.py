@@ -96,13 +96,13 @@ class JointDynamicsCfg:
     N m, as the actuator's gear). The ranges cover the Go2 models in use: this project's MJCF (damping 0.01,
     armature 0.01, no friction), Unitree's unitree_mujoco and MuJoCo Menagerie (damping 0.1, armature 0.01,
     frictionloss 0.2) and models with damping about 2 N m s/rad; strength is legged_gym's motor-strength
-    spread. A draw lies between the MJCF's value and U(range) in proportion G, so the range grows with
-    capacity as pushes do; at full capacity (evaluation) it is U(range)."""
+    spread. A robot's joint lies between the MJCF's and a draw over the ranges in proportion G, so the range
+    grows with capacity as pushes do; at full capacity (evaluation) it is the draw."""
     randomize: bool = False  # False (the paper): every robot has the MJCF's joints
     damping_range: tuple[float, float] = (0.01, 2.5)  # [N m s/rad]
-    # the damping log-uniform (each decade of the range as likely) instead of uniform: the models span over two
-    # decades, and drawn uniformly four robots in five have a damping over 0.5, where walking at 1.5 m/s pays
-    # less than standing (docs/training.md)
+    # the damping log-uniform (each decade of the range as likely) instead of uniform: the models span two
+    # decades (0.01 to about 2), and drawn uniformly four robots in five get over 0.5, where the hand-made
+    # go2_sata_robot's walk at 1.5 m/s earns less than standing still (docs/training.md)
     log_damping: bool = False
     friction_range: tuple[float, float] = (0.0, 0.3)  # [N m]
     armature_range: tuple[float, float] = (0.005, 0.02)  # [kg m^2]
