@@ -171,10 +171,10 @@ class LeggedRobot:
         if (ranges[:, 0] > ranges[:, 1]).any() or (ranges[:3, 0] < 0).any():
             raise ConfigError(f"domain_rand.joint_dynamics ranges must be [low, high] with low <= high and "
                               f"damping, friction and armature >= 0; got {ranges.tolist()}.")
-        if jd.log_damping and ranges[0, 0] <= 0:
-            raise ConfigError(f"domain_rand.joint_dynamics.log_damping draws the damping log-uniformly, so its "
-                              f"range must start above 0; got {ranges[0].tolist()}.")
         if jd.log_damping:
+            if ranges[0, 0] <= 0:
+                raise ConfigError(f"domain_rand.joint_dynamics.log_damping draws the damping log-uniformly, so "
+                                  f"its range must start above 0; got {ranges[0].tolist()}.")
             ranges[0] = ranges[0].log()
         drawn = ranges[:, 0] + torch.rand(n, 4, generator=self.gen) * (ranges[:, 1] - ranges[:, 0])
         if jd.log_damping:
