@@ -22,10 +22,13 @@ class TurningStageCfg:
     # policy steps into the run from which the robot is taught to turn in place; 0: no stage (the task's own
     # reward and commands throughout)
     from_steps: int = 0
-    # the tracking-yaw weight of pure turns from then on (go2_sata_turning's); commands with a linear part keep
-    # the task's: with 25 on every command a from-scratch go2_sata_robot stood still when asked for 1.5 m/s
-    # (docs/training.md)
-    tracking_yaw: float = 25.0
+    tracking_yaw: float = 25.0  # the tracking-yaw weight of pure turns from then on (go2_sata_turning's)
+    # and of commands with a linear part: at the paper's 5 a from-scratch go2_sata_robot never learned to turn in
+    # place; at 25 with the paper's commands it stood still when asked for 1.5 m/s and a turn (docs/training.md)
+    walking_tracking_yaw: float = 25.0
+    # [m/s^2] and the yaw-rate draw of a walking command scaled into |yaw| <= this / |(vx, vy)|, a turn the gait
+    # can make at that speed (0: the task's draw); see `commands.max_turn_accel`
+    max_turn_accel: float = 1.0
     min_lin_vel_norm: float = 0.25  # [m/s] and linear commands below this become pure turns
     pure_turn_share: float = 0.0  # and this share of all fresh commands too
 
@@ -44,7 +47,7 @@ def ramp_fraction(step: int, start: int, steps: int) -> float:
 
 def final_stage(env_cfg) -> None:
     """A task's config as its training ends (evaluation, fitting and deployment run there): its turning stage's
-    pure-turn weight and command rule in place, the joint ranges open and the joint-limit termination on, no stage
+    yaw weights and command rules in place, the joint ranges open and the joint-limit termination on, no stage
     left to enter."""
     joints = env_cfg.domain_rand.joint_dynamics
     joints.ramp_start_steps = joints.ramp_steps = 0
@@ -52,6 +55,8 @@ def final_stage(env_cfg) -> None:
     turning = env_cfg.turning
     if turning.from_steps:
         env_cfg.rewards.pure_turn_tracking_yaw = turning.tracking_yaw
+        env_cfg.rewards.scales.tracking_yaw = turning.walking_tracking_yaw
+        env_cfg.commands.max_turn_accel = turning.max_turn_accel
         env_cfg.commands.min_lin_vel_norm = turning.min_lin_vel_norm
         env_cfg.commands.pure_turn_share = turning.pure_turn_share
         turning.from_steps = 0

@@ -1,5 +1,5 @@
-"""The turning stage: the paper's yaw weight and commands until its step, from it pure turns and their own yaw
-weight, on resume too; ramps; evaluation in the last stage."""
+"""The turning stage: the paper's yaw weight and commands until its step, from it pure turns, its yaw weights and
+its cap on the turn rate of walking commands, on resume too; ramps; evaluation in the last stage."""
 
 import pytest
 import torch
@@ -25,17 +25,38 @@ def pure_turn_yaw_weights(env) -> tuple[set, set]:
     return {round(x / DT, 6) for x in scale[pure].tolist()}, {round(x / DT, 6) for x in scale[~pure].tolist()}
 
 
-def test_the_turning_stage_pays_pure_turns_its_yaw_weight_from_its_step_and_a_resume_keeps_it(make_env):
-    env = make_env("turning.from_steps=3", "growth.fixed_G=1.0", num_envs=256)
+def test_the_turning_stage_pays_its_yaw_weights_from_its_step_and_a_resume_keeps_them(make_env):
+    stage = ("turning.from_steps=3", "turning.walking_tracking_yaw=10", "growth.fixed_G=1.0")
+    env = make_env(*stage, num_envs=256)
     assert pure_turn_yaw_weights(env) == (set(), {5.0}) and short_lin_commands(env) > 0.02
     for _ in range(2):
         env.step(torch.zeros(env.num_envs, env.num_actions))
     assert pure_turn_yaw_weights(env) == (set(), {5.0})  # step 2 of 3
     env.step(torch.zeros(env.num_envs, env.num_actions))
-    assert pure_turn_yaw_weights(env) == ({25.0}, {5.0}) and short_lin_commands(env) == 0.0
-    resumed = make_env("turning.from_steps=3", "growth.fixed_G=1.0", num_envs=256)
+    assert pure_turn_yaw_weights(env) == ({25.0}, {10.0}) and short_lin_commands(env) == 0.0
+    resumed = make_env(*stage, num_envs=256)
     resumed.load_state_dict(env.state_dict())
-    assert pure_turn_yaw_weights(resumed) == ({25.0}, {5.0}) and short_lin_commands(resumed) == 0.0
+    assert pure_turn_yaw_weights(resumed) == ({25.0}, {10.0}) and short_lin_commands(resumed) == 0.0
+
+
+def centripetal(env):
+    """|yaw rate| x |(vx, vy)| of fresh commands, and the speeds."""
+    env._resample_commands(torch.arange(env.num_envs))
+    speed = env.commands[:, :2].norm(dim=1)
+    return env.commands[:, 2].abs() * speed, speed
+
+
+def test_the_turning_stage_caps_the_turn_rate_of_fast_commands_and_spreads_it_under_the_cap(make_env):
+    env = make_env("turning.from_steps=1", "turning.max_turn_accel=0.8", "growth.fixed_G=1.0", num_envs=2048)
+    accel, _ = centripetal(env)
+    assert accel.max() > 1.5  # the paper's draw before the stage: up to 1.5 m/s x 1.5 rad/s
+    env.step(torch.zeros(env.num_envs, env.num_actions))
+    accel, speed = centripetal(env)
+    assert accel.max() <= 0.8 + 1e-5
+    fast = speed > 1.0
+    assert (accel[fast] > 0.7).any() and (accel[fast] < 0.1).any()  # uniform under the cap, not piled on it
+    slow = (speed > 0) & (speed < 0.4)
+    assert env.commands[slow, 2].abs().max() > 1.4  # slow commands keep the whole yaw range
 
 
 def test_the_turning_stage_makes_its_share_of_commands_pure_turns(make_env):
@@ -66,6 +87,11 @@ def test_a_ramp_is_nothing_before_its_start_and_all_from_its_end():
     assert ramp_fraction(4, 4, 0) == 1.0 and ramp_fraction(3, 4, 0) == 0.0
 
 
+def test_a_negative_turn_acceleration_cap_is_a_clear_error(make_env):
+    with pytest.raises(ConfigError, match="cannot be negative"):
+        make_env("turning.max_turn_accel=-1")
+
+
 def test_a_turning_stage_without_a_yaw_reward_is_a_clear_error(make_env):
     with pytest.raises(ConfigError, match="tracking_yaw = 0"):
         make_env("turning.from_steps=3", "rewards.scales.tracking_yaw=0")
@@ -75,8 +101,8 @@ def test_evaluation_runs_go2_sata_robot_in_its_last_stage_with_its_whole_latency
     from legged_gym.evaluation.policies import EnvSettings, deployment_overrides
     env_cfg, train_cfg = task_registry.get_env_cfg("go2_sata_robot"), task_registry.get_train_cfg("go2_sata_robot")
     deployment_overrides(EnvSettings(), env_cfg, train_cfg, [], trained_latency=True)
-    assert env_cfg.rewards.scales.tracking_yaw == 5.0 and env_cfg.rewards.pure_turn_tracking_yaw == 25.0
-    assert env_cfg.commands.min_lin_vel_norm == 0.25
+    assert env_cfg.rewards.scales.tracking_yaw == 25.0 and env_cfg.rewards.pure_turn_tracking_yaw == 25.0
+    assert env_cfg.commands.min_lin_vel_norm == 0.25 and env_cfg.commands.max_turn_accel == 1.0
     assert env_cfg.turning.from_steps == 0 and env_cfg.latency.ramp_start_steps == 0
     assert tuple(env_cfg.latency.substeps) == (0, 5) and env_cfg.latency.ramp_steps == 0
     joints = env_cfg.domain_rand.joint_dynamics

@@ -69,7 +69,9 @@ class LeggedRobot:
         self._init_buffers(model)
         self.latency_range = self._latency_range(cfg.latency.substeps)
         self.policy_step = 0  # policy steps since the run's first (the latency ramp and the turning stage)
-        self.min_lin_vel_norm, self.pure_turn_share = cfg.commands.min_lin_vel_norm, cfg.commands.pure_turn_share
+        c = cfg.commands
+        self.min_lin_vel_norm, self.pure_turn_share, self.max_turn_accel = (c.min_lin_vel_norm, c.pure_turn_share,
+                                                                            c.max_turn_accel)
         self.actuator = make_actuator(cfg.actuator, self.num_envs, torch.from_numpy(self.sim.torque_bound).float(),
                                       cfg.sim.dt, self.default_dof_pos, self.latency_range[1], self._sent_frames())
         self.actuator.set_torque_limit(self.growth.tau_limit)
@@ -265,18 +267,25 @@ class LeggedRobot:
         if negative:
             raise ConfigError(f"{', '.join(negative)} count policy steps (0: none), got "
                               f"{', '.join(str(n) for n in negative.values())}.")
+        turn_accel = {"commands.max_turn_accel": self.cfg.commands.max_turn_accel,
+                      "turning.max_turn_accel": turning.max_turn_accel}
+        if min(turn_accel.values()) < 0:
+            raise ConfigError(f"{' and '.join(turn_accel)} cap the centripetal acceleration a command asks for "
+                              f"(0: no cap), so cannot be negative; got {list(turn_accel.values())}.")
         if turning.from_steps and "tracking_yaw" not in self.reward_functions:
             raise ConfigError("turning.from_steps sets the tracking-yaw weight, but this task has none "
                               "(rewards.scales.tracking_yaw = 0); give it one or set turning.from_steps=0.")
 
     def _enter_stages(self) -> None:
-        """The stages the run has reached: the turning stage's pure-turn yaw weight and command rules
+        """The stages the run has reached: the turning stage's yaw weights and command rules
         (`turning.from_steps`), the MJCF's joint stops in place of SATA's ranges
         (`asset.mechanical_stops_from_steps`)."""
         turning, asset = self.cfg.turning, self.cfg.asset
         if in_turning_stage(turning, self.policy_step):
             self.pure_turn_yaw_scale = turning.tracking_yaw * self.cfg.rewards.dt
+            self.reward_scales["tracking_yaw"] = turning.walking_tracking_yaw * self.cfg.rewards.dt
             self.min_lin_vel_norm, self.pure_turn_share = turning.min_lin_vel_norm, turning.pure_turn_share
+            self.max_turn_accel = turning.max_turn_accel
         if asset.mechanical_stops:
             mechanical = self.policy_step >= asset.mechanical_stops_from_steps
             self.sim.set_stops((self.mechanical_limits if mechanical else self.dof_limits).double().numpy())
@@ -396,6 +405,10 @@ class LeggedRobot:
         if self.pure_turn_share:  # drawn only then, so that other tasks' random streams stay as they were
             pure_turn |= torch.rand(len(env_ids), generator=self.gen) < self.pure_turn_share
         commands[pure_turn, :2] = 0.0
+        if self.max_turn_accel:
+            yaw_max = ranges[2].abs().max().clamp(min=1e-6)
+            speed = commands[:, :2].norm(dim=1).clamp(min=1e-6)
+            commands[:, 2] *= (self.max_turn_accel / (speed * yaw_max)).clamp(max=1.0)
         self.commands[env_ids] = commands
 
     def check_termination(self) -> None:

@@ -87,6 +87,9 @@ class CommandsCfg:
     # is trained; legged_gym uses 0.2, the paper's sampling has no such rule (0)
     min_lin_vel_norm: float = 0.0  # [m/s]
     pure_turn_share: float = 0.0  # the share of fresh commands whose linear part is zeroed besides (pure turns)
+    # [m/s^2] the yaw-rate draw scaled into |yaw| <= this / |(vx, vy)|, so that no command asks for more
+    # centripetal acceleration than this (0: none, the paper's)
+    max_turn_accel: float = 0.0
 
 
 @dataclass
