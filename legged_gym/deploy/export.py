@@ -121,9 +121,10 @@ def deploy_spec(env, start_qpos: list[float]) -> dict:
 def commands_entry(commands) -> dict:
     """deploy.json's `commands`: the ranges of the command the policy was trained to follow (at full capacity)."""
     return {"lin_vel_x": list(commands.lin_vel_x), "lin_vel_y": list(commands.lin_vel_y),
-            "ang_vel_yaw": list(commands.ang_vel_yaw),
+            "ang_vel_yaw": list(commands.ang_vel_yaw), "max_turn_accel": commands.max_turn_accel,
             "meaning": "[m/s] forward and left, [rad/s] counter-clockwise, in the base frame: the ranges training "
-                       "sampled from; a remote's full stick deflection maps to their ends"}
+                       "sampled from; a remote's full stick deflection maps to their ends. [m/s^2] max_turn_accel: "
+                       "training's yaw rate stayed under max_turn_accel / |(vx, vy)| (0: no such cap)"}
 
 
 def joint_dynamics_entry(env) -> dict:

@@ -8,7 +8,8 @@ Key map (buttons held together; Unitree's own Go2 remote also damps on L2 + B):
 
 Sticks, each past `DEADZONE` and scaled so that full deflection reaches the end of the command range the policy
 was trained with (deploy.json's `commands`): left stick forward/back -> vx, left stick right -> -vy, right
-stick right -> -yaw (clockwise). The command follows the sticks at most `RATE_LIMIT` per second; sticks
+stick right -> -yaw (clockwise), the turn rate no more than training asked for at that speed (deploy.json's
+`commands.max_turn_accel`). The command follows the sticks at most `RATE_LIMIT` per second; sticks
 released -> 0, the robot stands. A reading that is not a remote's (short, NaN, a stick beyond +-1) counts as
 sticks released and no buttons, with a warning.
 
@@ -78,17 +79,26 @@ def command_ranges(spec: dict) -> np.ndarray:
 
 
 class StickCommand:
-    """Sticks -> (vx, vy, yaw): deadzone, scaled to the trained ranges, rate limited. `update` once per tick."""
+    """Sticks -> (vx, vy, yaw): deadzone, scaled to the trained ranges, the turn rate held under the trained cap on
+    centripetal acceleration (`max_turn_accel`, 0: none), rate limited. `update` once per tick."""
 
-    def __init__(self, ranges: np.ndarray, dt: float):
-        self.ranges, self.dt = np.asarray(ranges, dtype=np.float64), dt
+    def __init__(self, ranges: np.ndarray, dt: float, max_turn_accel: float = 0.0):
+        self.ranges, self.dt, self.max_turn_accel = np.asarray(ranges, dtype=np.float64), dt, max_turn_accel
         self.command = np.zeros(3)
+
+    @classmethod
+    def from_spec(cls, spec: dict, dt: float) -> "StickCommand":
+        return cls(command_ranges(spec), dt, spec["commands"].get("max_turn_accel", 0.0))
 
     def target(self, sticks: dict) -> np.ndarray:
         axes = np.array([sticks["ly"], -sticks["lx"], -sticks["rx"]], dtype=np.float64).clip(-1.0, 1.0)
         live = np.sign(axes) * np.maximum(np.abs(axes) - DEADZONE, 0.0) / (1.0 - DEADZONE)
         # forward of centre reaches the range's upper end, backward its lower end (vx: 1.5 and -0.5 m/s)
-        return np.where(live >= 0, live * self.ranges[:, 1], -live * self.ranges[:, 0])
+        target = np.where(live >= 0, live * self.ranges[:, 1], -live * self.ranges[:, 0])
+        speed = np.hypot(target[0], target[1])
+        if self.max_turn_accel and speed > 0:
+            target[2] = np.clip(target[2], -self.max_turn_accel / speed, self.max_turn_accel / speed)
+        return target
 
     def update(self, reading: RemoteReading) -> np.ndarray:
         step = RATE_LIMIT * self.dt

@@ -27,7 +27,7 @@ import numpy as np
 
 from legged_gym.deploy.actuators import MotorCommand
 from legged_gym.deploy.controller import Controller
-from legged_gym.deploy.remote import KEY_MAP, RemoteReading, StickCommand, command_ranges, decode
+from legged_gym.deploy.remote import KEY_MAP, RemoteReading, StickCommand, decode
 from legged_gym.deploy.run_log import RunLogWriter
 from legged_gym.deploy.safety import LoopTiming, SafetyLayer
 from legged_gym.deploy.unitree import Go2Link, Reading, state_from_lowstate
@@ -83,7 +83,7 @@ class CommandSource:
 
     def __init__(self, spec: dict, dt: float, fixed=None):
         self.fixed = None if fixed is None else np.asarray(fixed, dtype=np.float64)
-        self.sticks = None if fixed is not None else StickCommand(command_ranges(spec), dt)
+        self.sticks = None if fixed is not None else StickCommand.from_spec(spec, dt)
 
     def command(self, remote: RemoteReading) -> np.ndarray:
         return self.fixed.copy() if self.fixed is not None else self.sticks.update(remote).copy()

@@ -20,7 +20,7 @@ import numpy as np
 from legged_gym.deploy.actuators import MotorCommand
 from legged_gym.deploy.controller import Controller
 from legged_gym.deploy.observation import RobotState, body_frame, projected_gravity
-from legged_gym.deploy.remote import Keyboard, StickCommand, command_ranges, decode
+from legged_gym.deploy.remote import Keyboard, StickCommand, decode
 from legged_gym.metrics.falls import FallDetector
 from legged_gym.metrics.summary import Summary
 from legged_gym.robots import go2
@@ -84,7 +84,7 @@ class KeyboardViewer:
 
     def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, spec: dict, policy_dt: float):
         import mujoco.viewer
-        self.keyboard, self.sticks = Keyboard(), StickCommand(command_ranges(spec), policy_dt)
+        self.keyboard, self.sticks = Keyboard(), StickCommand.from_spec(spec, policy_dt)
         self.handle = mujoco.viewer.launch_passive(model, data, key_callback=self.on_key)
         self.policy_dt, self.t0, self.steps = policy_dt, time.monotonic(), 0
 

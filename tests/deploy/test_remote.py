@@ -34,6 +34,17 @@ def test_full_sticks_reach_the_ends_of_the_trained_ranges_and_released_sticks_st
     assert settled(sticks, encode(ly=DEADZONE * 0.9, rx=-DEADZONE * 0.9)) == pytest.approx([0.0, 0.0, 0.0])
 
 
+def test_a_fast_command_turns_no_faster_than_training_asked_at_that_speed():
+    spec = {"commands": {"lin_vel_x": [-0.5, 1.5], "lin_vel_y": [-0.5, 0.5], "ang_vel_yaw": [-1.5, 1.5],
+                         "max_turn_accel": 1.0}}
+    sticks = StickCommand.from_spec(spec, 0.005)
+    assert settled(sticks, encode(ly=1.0, rx=1.0)) == pytest.approx([1.5, 0.0, -1.0 / 1.5])
+    assert settled(sticks, encode(ly=0.5 * (1 - DEADZONE) + DEADZONE, rx=-1.0)) == pytest.approx([0.75, 0.0, 1.0 / 0.75])
+    assert settled(sticks, encode(rx=1.0)) == pytest.approx([0.0, 0.0, -1.5])  # in place: the whole range
+    del spec["commands"]["max_turn_accel"]  # an export from before the cap
+    assert settled(StickCommand.from_spec(spec, 0.005), encode(ly=1.0, rx=1.0)) == pytest.approx([1.5, 0.0, -1.5])
+
+
 def test_the_command_follows_the_sticks_at_the_rate_limit():
     sticks = StickCommand(RANGES, 0.005)
     first = sticks.update(decode(encode(ly=1.0)))
