@@ -82,8 +82,9 @@ class Go2SataRobotCfg(Go2SataLatencyCfg):
     0.25 m/s pure turns, tracking-yaw weight 25 on every command, and the yaw-rate draw of walking commands
     scaled under 1 m/s^2 / |v|, so that no command asks for a faster turn than the gait makes at its speed; from
     the first iteration they kept a from-scratch run lying down, `schedules/stages.py`); 0-25 ms of actuation
-    latency, ramped in over iterations 600-900; the Hill stage on the motor drivers (`actuator.hill_on_motor`: the torque request and its damping gain are late,
-    the damping meets the joint velocity of the moment, docs/latency.md); from iteration 600 the Go2's
+    latency, ramped in over iterations 600-900; the Hill stage on the motor drivers (`actuator.hill_on_motor`:
+    the torque request and its damping gain are late, the damping meets the joint velocity of the moment,
+    docs/latency.md); from iteration 600 the Go2's
     mechanical joint stops, SATA's ranges kept as the trained range (the soft-limit penalty; an episode ends
     0.15 rad / G^2 past them, 0.15 rad at full capacity), and randomized joints (damping, log-uniform, friction
     loss, armature, motor strength), ramped in over iterations 600-900 (from the first iteration, the robot side
