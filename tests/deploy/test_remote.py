@@ -39,7 +39,8 @@ def test_a_fast_command_turns_no_faster_than_training_asked_at_that_speed():
                          "max_turn_accel": 1.0}}
     sticks = StickCommand.from_spec(spec, 0.005)
     assert settled(sticks, encode(ly=1.0, rx=1.0)) == pytest.approx([1.5, 0.0, -1.0 / 1.5])
-    assert settled(sticks, encode(ly=0.5 * (1 - DEADZONE) + DEADZONE, rx=-1.0)) == pytest.approx([0.75, 0.0, 1.0 / 0.75])
+    half_forward = 0.5 * (1 - DEADZONE) + DEADZONE
+    assert settled(sticks, encode(ly=half_forward, rx=-1.0)) == pytest.approx([0.75, 0.0, 1.0 / 0.75])
     assert settled(sticks, encode(rx=1.0)) == pytest.approx([0.0, 0.0, -1.5])  # in place: the whole range
     del spec["commands"]["max_turn_accel"]  # an export from before the cap
     assert settled(StickCommand.from_spec(spec, 0.005), encode(ly=1.0, rx=1.0)) == pytest.approx([1.5, 0.0, -1.5])
