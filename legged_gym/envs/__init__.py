@@ -79,9 +79,10 @@ ROBOT_RAMP_STEPS = 300 * 24
 class Go2SataRobotCfg(Go2SataLatencyCfg):
     """The policy for a real Go2, the whole recipe from random weights (issue 37): go2_sata_fast's growth; the
     paper's reward and commands until iteration 600, then go2_sata_turning's (`turning`: linear commands under
-    0.25 m/s pure turns, tracking-yaw weight 25 on every command, and the yaw-rate draw of walking commands
-    scaled under 1 m/s^2 / |v|, so that no command asks for a faster turn than the gait makes at its speed; from
-    the first iteration they kept a from-scratch run lying down, `schedules/stages.py`); 0-25 ms of actuation
+    0.25 m/s pure turns, tracking-yaw weight 25 on every command, tracking x and y twice the paper's, and the
+    yaw-rate draw of walking commands scaled under 1 m/s^2 / |v|, so that no command asks for a faster turn than
+    the gait makes at its speed; from the first iteration they kept a from-scratch run lying down,
+    `schedules/stages.py`); 0-25 ms of actuation
     latency, ramped in over iterations 600-900; the Hill stage on the motor drivers (`actuator.hill_on_motor`:
     the torque request and its damping gain are late, the damping meets the joint velocity of the moment,
     docs/latency.md); from iteration 600 the Go2's

@@ -26,6 +26,11 @@ class TurningStageCfg:
     # and of commands with a linear part: at the paper's 5 a from-scratch go2_sata_robot never learned to turn in
     # place; at 25 with the paper's commands it stood still when asked for 1.5 m/s and a turn (docs/training.md)
     walking_tracking_yaw: float = 25.0
+    # the tracking-x and -y weights from then on (the paper's 10 and 5 until then): against yaw weight 25 walking
+    # at 1.5 m/s earned what standing still does, and a from-scratch go2_sata_robot stopped walking there by
+    # iteration 900; at twice the paper's it kept walking (docs/training.md)
+    tracking_x: float = 20.0
+    tracking_y: float = 10.0
     # [m/s^2] and the yaw-rate draw of a walking command scaled into |yaw| <= this / |(vx, vy)|, a turn the gait
     # can make at that speed (0: the task's draw); see `commands.max_turn_accel`
     max_turn_accel: float = 1.0
@@ -56,6 +61,8 @@ def final_stage(env_cfg) -> None:
     if turning.from_steps:
         env_cfg.rewards.pure_turn_tracking_yaw = turning.tracking_yaw
         env_cfg.rewards.scales.tracking_yaw = turning.walking_tracking_yaw
+        env_cfg.rewards.scales.tracking_x = turning.tracking_x
+        env_cfg.rewards.scales.tracking_y = turning.tracking_y
         env_cfg.commands.max_turn_accel = turning.max_turn_accel
         env_cfg.commands.min_lin_vel_norm = turning.min_lin_vel_norm
         env_cfg.commands.pure_turn_share = turning.pure_turn_share

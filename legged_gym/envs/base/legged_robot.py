@@ -272,18 +272,21 @@ class LeggedRobot:
         if min(turn_accel.values()) < 0:
             raise ConfigError(f"{' and '.join(turn_accel)} cap the centripetal acceleration a command asks for "
                               f"(0: no cap), so cannot be negative; got {list(turn_accel.values())}.")
-        if turning.from_steps and "tracking_yaw" not in self.reward_functions:
-            raise ConfigError("turning.from_steps sets the tracking-yaw weight, but this task has none "
-                              "(rewards.scales.tracking_yaw = 0); give it one or set turning.from_steps=0.")
+        missing = [n for n in ("tracking_x", "tracking_y", "tracking_yaw") if n not in self.reward_functions]
+        if turning.from_steps and missing:
+            raise ConfigError(f"turning.from_steps sets the tracking weights, but this task has no {missing[0]} "
+                              f"reward (rewards.scales.{missing[0]} = 0); give it one or set turning.from_steps=0.")
 
     def _enter_stages(self) -> None:
-        """The stages the run has reached: the turning stage's yaw weights and command rules
+        """The stages the run has reached: the turning stage's tracking weights and command rules
         (`turning.from_steps`), the MJCF's joint stops in place of SATA's ranges
         (`asset.mechanical_stops_from_steps`)."""
         turning, asset = self.cfg.turning, self.cfg.asset
         if in_turning_stage(turning, self.policy_step):
             self.pure_turn_yaw_scale = turning.tracking_yaw * self.cfg.rewards.dt
             self.reward_scales["tracking_yaw"] = turning.walking_tracking_yaw * self.cfg.rewards.dt
+            self.reward_scales["tracking_x"] = turning.tracking_x * self.cfg.rewards.dt
+            self.reward_scales["tracking_y"] = turning.tracking_y * self.cfg.rewards.dt
             self.min_lin_vel_norm, self.pure_turn_share = turning.min_lin_vel_norm, turning.pure_turn_share
             self.max_turn_accel = turning.max_turn_accel
         if asset.mechanical_stops:
