@@ -28,7 +28,7 @@ class TurningStageCfg:
     walking_tracking_yaw: float = 25.0
     # the tracking-x and -y weights from then on (the paper's 10 and 5 until then): against yaw weight 25 walking
     # at 1.5 m/s earned what standing still does, and a from-scratch go2_sata_robot stopped walking there by
-    # iteration 900; at twice the paper's it kept walking (docs/training.md)
+    # iteration 900; a fork of its 800 at twice the paper's still walked 1.39 m/s at 950 (docs/training.md)
     tracking_x: float = 20.0
     tracking_y: float = 10.0
     # [m/s^2] and the yaw-rate draw of a walking command scaled into |yaw| <= this / |(vx, vy)|, a turn the gait
@@ -40,6 +40,11 @@ class TurningStageCfg:
 
 def in_turning_stage(cfg: TurningStageCfg, policy_step: int) -> bool:
     return 0 < cfg.from_steps <= policy_step
+
+
+def turning_reward_scales(cfg: TurningStageCfg) -> dict[str, float]:
+    """The reward weights the turning stage sets (tracking yaw: on commands with a linear part)."""
+    return {"tracking_x": cfg.tracking_x, "tracking_y": cfg.tracking_y, "tracking_yaw": cfg.walking_tracking_yaw}
 
 
 def ramp_fraction(step: int, start: int, steps: int) -> float:
@@ -60,9 +65,8 @@ def final_stage(env_cfg) -> None:
     turning = env_cfg.turning
     if turning.from_steps:
         env_cfg.rewards.pure_turn_tracking_yaw = turning.tracking_yaw
-        env_cfg.rewards.scales.tracking_yaw = turning.walking_tracking_yaw
-        env_cfg.rewards.scales.tracking_x = turning.tracking_x
-        env_cfg.rewards.scales.tracking_y = turning.tracking_y
+        for name, weight in turning_reward_scales(turning).items():
+            setattr(env_cfg.rewards.scales, name, weight)
         env_cfg.commands.max_turn_accel = turning.max_turn_accel
         env_cfg.commands.min_lin_vel_norm = turning.min_lin_vel_norm
         env_cfg.commands.pure_turn_share = turning.pure_turn_share

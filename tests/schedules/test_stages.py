@@ -1,4 +1,4 @@
-"""The turning stage: the paper's yaw weight and commands until its step, from it pure turns, its yaw weights and
+"""The turning stage: the paper's weights and commands until its step, from it pure turns, its tracking weights and
 its cap on the turn rate of walking commands, on resume too; ramps; evaluation in the last stage."""
 
 import pytest

@@ -20,7 +20,7 @@ from tensordict import TensorDict
 
 from legged_gym.actuators import make_actuator, ramped_upper
 from legged_gym.envs.base.legged_robot_config import LeggedRobotCfg
-from legged_gym.schedules import Growth, in_turning_stage, ramp_fraction
+from legged_gym.schedules import Growth, in_turning_stage, ramp_fraction, turning_reward_scales
 from legged_gym.sim.batch_sim import BatchSim, build_spec, compile_spec, joint_ranges_of, motor_joints
 from legged_gym.sim.terrain import Terrain
 from legged_gym.utils.errors import ConfigError
@@ -272,7 +272,7 @@ class LeggedRobot:
         if min(turn_accel.values()) < 0:
             raise ConfigError(f"{' and '.join(turn_accel)} cap the centripetal acceleration a command asks for "
                               f"(0: no cap), so cannot be negative; got {list(turn_accel.values())}.")
-        missing = [n for n in ("tracking_x", "tracking_y", "tracking_yaw") if n not in self.reward_functions]
+        missing = [n for n in turning_reward_scales(turning) if n not in self.reward_functions]
         if turning.from_steps and missing:
             raise ConfigError(f"turning.from_steps sets the tracking weights, but this task has no {missing[0]} "
                               f"reward (rewards.scales.{missing[0]} = 0); give it one or set turning.from_steps=0.")
@@ -284,9 +284,8 @@ class LeggedRobot:
         turning, asset = self.cfg.turning, self.cfg.asset
         if in_turning_stage(turning, self.policy_step):
             self.pure_turn_yaw_scale = turning.tracking_yaw * self.cfg.rewards.dt
-            self.reward_scales["tracking_yaw"] = turning.walking_tracking_yaw * self.cfg.rewards.dt
-            self.reward_scales["tracking_x"] = turning.tracking_x * self.cfg.rewards.dt
-            self.reward_scales["tracking_y"] = turning.tracking_y * self.cfg.rewards.dt
+            for name, weight in turning_reward_scales(turning).items():
+                self.reward_scales[name] = weight * self.cfg.rewards.dt
             self.min_lin_vel_norm, self.pure_turn_share = turning.min_lin_vel_norm, turning.pure_turn_share
             self.max_turn_accel = turning.max_turn_accel
         if asset.mechanical_stops:
