@@ -28,7 +28,7 @@ class TurningStageCfg:
     walking_tracking_yaw: float = 25.0
     # the tracking-x and -y weights from then on (the paper's 10 and 5 until then): against yaw weight 25 walking
     # at 1.5 m/s earned what standing still does, and a from-scratch go2_sata_robot stopped walking there by
-    # iteration 900; a fork of its 800 at twice the paper's still walked 1.39 m/s at 950 (docs/training.md)
+    # iteration 900; at twice the paper's its run of session 36 never did (docs/training.md)
     tracking_x: float = 20.0
     tracking_y: float = 10.0
     # [m/s^2] and the yaw-rate draw of a walking command scaled into |yaw| <= this / |(vx, vy)|, a turn the gait

@@ -13,8 +13,8 @@ from legged_gym.utils.runs import PRETRAINED_ROOT
 
 
 @pytest.mark.parametrize("task", ["go2_sata", "go2_sata_turning", "go2_sata_fast", "go2_sata_fast_turning",
-                                  "go2_sata_no_biomech", "go2_sata_no_growth", "go2_sata_1000", "go2_sata_robot", "go2_sata_robot_scratch",
-                                  "go2_sata_robot_sent"])
+                                  "go2_sata_no_biomech", "go2_sata_no_growth", "go2_sata_1000", "go2_sata_robot",
+                                  "go2_sata_robot_scratch", "go2_sata_robot_sent"])
 def test_shipped_export_is_complete_and_small(task):
     folder = PRETRAINED_ROOT / task
     for name in ("policy.pt", "policy.onnx", "deploy.json", "scene.xml", "README.md"):
