@@ -74,17 +74,19 @@ def latencies(args) -> list[float]:
 def run_policy(args, source: PolicySource, names: list[str]) -> tuple[dict, str]:
     """Every scenario's results at every --latency_ms (keyed "<scenario>", or "<scenario>@15ms" for a latency
     other than 0), and the solver settings they ran at."""
-    made, runs = [], [(name, ms) for ms in latencies(args) for name in names if ms == 0 or name not in OWN_LATENCY]
-    results = {}
+    runs = [(name, ms) for ms in latencies(args) for name in names if ms == 0 or name not in OWN_LATENCY]
+    results, solver = {}, ""
     for i, (name, ms) in enumerate(runs, 1):
         def make(num_envs, overrides, late=latency_overrides(ms)):  # a scenario's own latency comes after, and wins
-            made.append(load(source, EnvSettings.from_args(args, num_envs=num_envs), [*late, *overrides])[:2])
-            return made[-1]
+            nonlocal solver
+            env, policy = load(source, EnvSettings.from_args(args, num_envs=num_envs), [*late, *overrides])[:2]
+            solver = solver_settings(env)
+            return env, policy
         start, key = time.perf_counter(), latency_key(name, ms)
         results[key] = run_scenario(SCENARIOS[name](), make, args.trials, args.seed)
         rate = sum(r.success for r in results[key]) / len(results[key])
         print(f"[{i}/{len(runs)}] {key}: success {rate:.3f} ({time.perf_counter() - start:.0f} s)", flush=True)
-    return results, solver_settings(made[-1][0])
+    return results, solver
 
 
 def main(argv=None) -> int:

@@ -89,7 +89,7 @@ def test_weights_are_scaled_by_dt_and_summed(make_env):
     env = make_env(num_envs=2)
     assert env.reward_scales["tracking_x"] == pytest.approx(10 * 0.005)
     assert env.reward_scales["joint_acc"] == pytest.approx(-1e-6 * 0.005)
-    terms = {name: fn() for name, fn in env.reward_functions.items()}
+    terms = {name: fn(env) for name, fn in env.reward_functions.items()}
     env.compute_reward()
     total = sum(terms[n] * env.reward_scales[n] for n in terms)
     assert env.rew_buf == pytest.approx(total)

@@ -1,5 +1,8 @@
 """Step/reset plumbing, observations, terminations, determinism and failure handling of go2_sata."""
 
+import gc
+import weakref
+
 import numpy as np
 import pytest
 import torch
@@ -109,6 +112,18 @@ def test_same_seed_same_trajectory(make_env):
     a, b, c = rollout(3), rollout(3), rollout(4)
     assert torch.equal(a, b)
     assert not torch.equal(a, c)
+
+
+def test_an_env_is_freed_with_its_last_reference_not_at_the_next_garbage_collection(make_env):
+    gc.disable()  # robustness --all builds envs by the hundred: a reference cycle kept their worlds to the OOM killer
+    try:
+        env = make_env(num_envs=2)
+        env.step(torch.zeros(2, 12))
+        freed = weakref.ref(env)
+        del env
+        assert freed() is None
+    finally:
+        gc.enable()
 
 
 def test_flipped_robot_terminates_without_time_out(make_env):

@@ -196,7 +196,9 @@ class LeggedRobot:
         for name, weight in scales.items():
             if weight == 0:
                 continue
-            fn = getattr(self, f"_reward_{name}", None)
+            # the class's function, not the bound method: an env holding its own methods is a reference cycle, and
+            # its worlds would outlive it until the next full garbage collection (robustness --all ran out of memory)
+            fn = getattr(type(self), f"_reward_{name}", None)
             if fn is None:
                 raise ConfigError(f"Reward '{name}' has a weight but {type(self).__name__} has no _reward_{name}.")
             self.reward_scales[name] = weight * self.cfg.rewards.dt
@@ -433,7 +435,7 @@ class LeggedRobot:
         self.rew_buf = torch.zeros(self.num_envs)
         self.reward_terms = {}
         for name, fn in self.reward_functions.items():
-            term = fn() * self._reward_scale(name)
+            term = fn(self) * self._reward_scale(name)
             self.reward_terms[name] = term
             self.rew_buf += term
             self.episode_sums[name] += term
