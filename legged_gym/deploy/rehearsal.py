@@ -16,8 +16,12 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Optional
 
+import numpy as np
+
 from legged_gym import LEGGED_GYM_ROOT_DIR
+from legged_gym.deploy.run_log import read_run_log
 from legged_gym.deploy.sim2sim import rollout
+from legged_gym.deploy.spec import load_spec
 
 SCRIPTS = Path(LEGGED_GYM_ROOT_DIR) / "legged_gym" / "scripts"
 STAND_IN_START_S = 60.0  # [s] for go2_dds_sim.py's imports and channels on a busy core
@@ -81,6 +85,15 @@ class Rehearsal:
     def falls(self) -> int:
         return int(re.search(r"falls: (\d+) of", self.sim_out).group(1))
 
+    def past_trained_range(self, export_dir: Path) -> tuple[float, str]:
+        """[rad] the farthest a joint went past the range its policy was trained to keep (deploy.json's
+        `joint_limits`) while the policy ran, stand-up included, and which joint; from deploy_go2's run log."""
+        spec, log = load_spec(export_dir), read_run_log(self.log_path)
+        ran = np.array([tick["mode"] == "policy" for tick in log.ticks])
+        q, limits = log.series("q")[ran], np.asarray(spec["joint_limits"])
+        past = np.maximum(limits[:, 0] - q, q - limits[:, 1]).clip(min=0.0).max(0, initial=0.0)
+        return float(past.max()), spec["joint_names"][int(past.argmax())]
+
 
 def own_domain() -> int:
     """A DDS domain of this process's own (1-200, by its pid): two rehearsals on one domain hear each other (one's
@@ -127,7 +140,8 @@ def tracking_rows(export_dir: Path, seconds: float, commands=TRACKING_COMMANDS, 
                   world: str = "robot") -> list[str]:
     """One markdown row per command: the rehearsal (real time, or `lockstep`) in the stand-in's `world`, and
     deploy_mujoco in lockstep and with one substep of latency in the same world; the tracked component (vx, or yaw
-    for a turn) and mean |tau|."""
+    for a turn) and mean |tau|; how far a joint went past its trained range (the safety layer warns past
+    its margin)."""
     rows = []
     for command in commands:
         axis = 2 if command[2] else 0
@@ -137,10 +151,12 @@ def tracking_rows(export_dir: Path, seconds: float, commands=TRACKING_COMMANDS, 
         for latency in (0, 1):
             f = rollout(export_dir, command, seconds, latency_substeps=latency, world=world).figures()
             cells += [f"{f['vel'][axis]:.3f}", f"{f['tau_mean']:.2f}"]
-        rows.append(f"| {Path(export_dir).name} | {command} | " + " | ".join(cells) + f" | {run.falls} | {trip} |")
+        past, joint = run.past_trained_range(export_dir)
+        rows.append(f"| {Path(export_dir).name} | {command} | " + " | ".join(cells)
+                    + f" | {past:.2f} ({joint}) | {run.falls} | {trip} |")
     return rows
 
 
 TABLE_HEADER = ("| policy | command vx,vy,yaw | rehearsal: achieved | rehearsal: mean \\|tau\\| N m | lockstep: achieved | "
-                "lockstep: \\|tau\\| | latency 1: achieved | latency 1: \\|tau\\| | falls | safety |\n"
-                "|---|---|---|---|---|---|---|---|---|---|")
+                "lockstep: \\|tau\\| | latency 1: achieved | latency 1: \\|tau\\| | past trained range rad | falls | "
+                "safety |\n|---|---|---|---|---|---|---|---|---|---|---|")

@@ -18,6 +18,7 @@ from legged_gym.deploy import sim2sim
 from legged_gym.deploy.rehearsal import SCRIPTS, Rehearsal, own_core, own_domain, rehearse, start_stand_in
 from legged_gym.deploy.replay import log_series, side_figures, simulate
 from legged_gym.deploy.run_log import FLUSH_S, read_run_log
+from legged_gym.deploy.safety import SafetyCfg
 from legged_gym.deploy.spec import load_spec
 from legged_gym.deploy.unitree import import_sdk, lowcmd_crc, sdk_motor_index
 from legged_gym.utils.errors import ConfigError
@@ -99,6 +100,13 @@ def lockstep_walk(policy) -> tuple[dict, dict]:
 def test_dds_lockstep_rehearsal_walks_the_robot_policy_at_1_mps_as_deploy_mujoco(dds):
     rehearsed, _ = lockstep_walk(POLICY)
     assert rehearsed["vx"] >= 0.8, rehearsed
+
+
+def test_dds_the_robot_policy_stands_up_on_the_go2s_joints_within_its_trained_range(dds):
+    # the robot's world has the Go2's mechanical stops, not SATA's: only the policy keeps the joints in range
+    run = rehearse(POLICY, [0.0, 0.0, 0.0], 3.0, lockstep=True, world="robot")
+    past, joint = run.past_trained_range(POLICY)
+    assert past <= SafetyCfg().joint_margin and "past its trained range" not in run.deploy_out, (past, joint)
 
 
 def test_dds_lockstep_stand_in_applies_each_lowcmd_in_the_step_it_arrives(dds):
