@@ -69,7 +69,7 @@ class Go2SataLatencyCfg(Go2SataFastTurningCfg):
 
 
 # go2_sata_robot's stages, as the hand-made recipe had them: go2_sata_fast's world until iteration 600 (24 policy
-# steps each), then turning in place, the Go2's joint stops, the joint-limit termination, and the 0-30 ms latency
+# steps each), then turning in place, the Go2's joint stops, the joint-limit termination, and the 0-25 ms latency
 # and the joint randomization, both ramped in to iteration 900
 ROBOT_STAGE_STEPS = 600 * 24
 ROBOT_RAMP_STEPS = 300 * 24
@@ -82,11 +82,10 @@ class Go2SataRobotCfg(Go2SataLatencyCfg):
     0.25 m/s pure turns, tracking-yaw weight 25 on every command, tracking x and y twice the paper's, and the
     yaw-rate draw of walking commands scaled under 1 m/s^2 / |v|, so that no command asks for a faster turn than
     the gait makes at its speed; from the first iteration they kept a from-scratch run lying down,
-    `schedules/stages.py`); 0-30 ms of actuation
-    latency, ramped in over iterations 600-900 (the bar is 25 ms; trained to 25, the session-36 run lost 20 and
-    25 ms, so 25 lies inside the range, as 20 does in go2_sata_robot_sent's); the Hill stage on the motor
-    drivers (`actuator.hill_on_motor`: the torque request and its damping gain are late, the damping meets the
-    joint velocity of the moment, docs/latency.md); from iteration 600 the Go2's
+    `schedules/stages.py`); 0-25 ms of actuation
+    latency, ramped in over iterations 600-900; the Hill stage on the motor drivers (`actuator.hill_on_motor`:
+    the torque request and its damping gain are late, the damping meets the joint velocity of the moment,
+    docs/latency.md); from iteration 600 the Go2's
     mechanical joint stops, SATA's ranges kept as the trained range (the soft-limit penalty; an episode ends
     0.15 rad / G^2 past them, 0.15 rad at full capacity), and randomized joints (damping, log-uniform, friction
     loss, armature, motor strength), ramped in over iterations 600-900 (from the first iteration, the robot side
@@ -96,7 +95,7 @@ class Go2SataRobotCfg(Go2SataLatencyCfg):
     commands: CommandsCfg = field(default_factory=CommandsCfg)
     turning: TurningStageCfg = field(default_factory=lambda: TurningStageCfg(from_steps=ROBOT_STAGE_STEPS))
     actuator: BiomechanicalActuatorCfg = field(default_factory=lambda: BiomechanicalActuatorCfg(hill_on_motor=True))
-    latency: LatencyCfg = field(default_factory=lambda: LatencyCfg(substeps=(0, 6), ramp_start_steps=ROBOT_STAGE_STEPS,
+    latency: LatencyCfg = field(default_factory=lambda: LatencyCfg(substeps=(0, 5), ramp_start_steps=ROBOT_STAGE_STEPS,
                                                                    ramp_steps=ROBOT_RAMP_STEPS))
     asset: AssetCfg = field(default_factory=lambda: AssetCfg(mechanical_stops=True, termination_margin=0.15,
                                                              termination_margin_grows=True,
@@ -107,15 +106,14 @@ class Go2SataRobotCfg(Go2SataLatencyCfg):
             randomize=True, log_damping=True, ramp_start_steps=ROBOT_STAGE_STEPS, ramp_steps=ROBOT_RAMP_STEPS)))
 
 
-# the std handling: the paper's entropy bonus while the robot learns to stand and walk and the latency and joints
-# ramp in, none once they are full (iteration 900). With the bonus to 1200 the session-36 run's std rose to 6.6
-# and its rough-ground error fell from 0.306 to 0.228 in the 50 iterations after (docs/training.md)
-ROBOT_ENTROPY_OFF_STEPS = 900 * 24
+# the hand-made recipe's std handling: the paper's entropy bonus while the robot learns to stand and walk, none in
+# the last iterations (its std 4.65 -> 3.1 over 200 iterations at 0, rough ground back under its bar)
+ROBOT_ENTROPY_OFF_STEPS = 1200 * 24
 
 
 @dataclass
 class Go2SataRobotPPOCfg(LeggedRobotPPOCfg):
-    """The paper's PPO for 1,500 iterations, the entropy bonus off for the last 600. Faded with the capacity
+    """The paper's PPO for 1,500 iterations, the entropy bonus off for the last 300. Faded with the capacity
     instead (x (1 - G)), two from-scratch runs never stood up (docs/training.md)."""
     runner: RunnerCfg = field(default_factory=lambda: RunnerCfg(max_iterations=1500))
     algorithm: AlgorithmCfg = field(

@@ -97,7 +97,7 @@ def test_an_export_records_the_range_trained_with_not_the_one_it_is_evaluated_at
     env = task_registry.make_env("go2_sata_robot", env_cfg)
     write_deployment(env, tmp_path)
     assert env.latency_range == (0, 0)  # evaluated with the command applied at once...
-    assert trained_latency_ms(load_spec(tmp_path)) == (0.0, 30.0)  # ...trained for 0-30 ms
+    assert trained_latency_ms(load_spec(tmp_path)) == (0.0, 25.0)  # ...trained for 0-25 ms
 
 
 def test_the_sent_torques_observation_holds_the_last_five_substeps_torques_newest_first():

@@ -34,9 +34,9 @@ def test_the_entropy_bonus_is_off_from_its_policy_step_and_not_before(tmp_path):
     assert _logged(tmp_path, "go2_sata", "Loss/entropy_coef") == pytest.approx([0.01, 0.0])
 
 
-def test_go2_sata_robot_keeps_the_papers_bonus_until_its_latency_and_joints_are_full():
+def test_go2_sata_robot_keeps_the_papers_bonus_until_its_last_300_iterations():
     algorithm = task_registry.get_train_cfg("go2_sata_robot").algorithm
-    assert (algorithm.entropy_coef, algorithm.entropy_decay, algorithm.entropy_off_from_steps) == (0.01, "none", 21600)
+    assert (algorithm.entropy_coef, algorithm.entropy_decay, algorithm.entropy_off_from_steps) == (0.01, "none", 28800)
     assert task_registry.get_train_cfg("go2_sata").algorithm.entropy_off_from_steps is None  # the paper's PPO
 
 

@@ -120,7 +120,7 @@ def test_evaluation_runs_go2_sata_robot_in_its_last_stage_with_its_whole_latency
     assert env_cfg.rewards.scales.tracking_x == 20.0 and env_cfg.rewards.scales.tracking_y == 10.0
     assert env_cfg.commands.min_lin_vel_norm == 0.25 and env_cfg.commands.max_turn_accel == 1.0
     assert env_cfg.turning.from_steps == 0 and env_cfg.latency.ramp_start_steps == 0
-    assert tuple(env_cfg.latency.substeps) == (0, 6) and env_cfg.latency.ramp_steps == 0
+    assert tuple(env_cfg.latency.substeps) == (0, 5) and env_cfg.latency.ramp_steps == 0
     joints = env_cfg.domain_rand.joint_dynamics
     assert joints.ramp_start_steps == joints.ramp_steps == 0
     assert env_cfg.asset.termination_from_steps == env_cfg.asset.mechanical_stops_from_steps == 0
