@@ -4,7 +4,9 @@ For each terrain, `robots` robots per command for `seconds`, one non-zero
 command component at a time (all commands in one batch). Per command: mean
 tracking error of the commanded component over the last 80 % of the rollout,
 fall rate (flipped, or base below 0.12 m for 1 s after standing), time to stand
-up (base above 0.2 m; the rollout's length if never), mean |torque|.
+up (base above 0.2 m; the rollout's length if never), mean |torque|, and the share of robots whose episode the
+joint-limit termination ended (a robot it resets lies down and stands up again, so its tracking error counts the
+stand-up; with the Go2's mechanical stops in training, a task's trained range is only held by that termination).
 """
 
 import time
@@ -20,14 +22,15 @@ SCORED_FRACTION = 0.8  # tracking is scored over the last 8 s of 10
 
 
 class Tracking(Observer):
-    """Per robot: when it stood up, the tracking error of its commanded component over the scored part, and its
-    mean |torque|."""
+    """Per robot: when it stood up, the tracking error of its commanded component over the scored part, its
+    mean |torque|, and whether the joint-limit termination ended its episode."""
 
     def __init__(self, commands: torch.Tensor, axis: np.ndarray, seconds: float):
         n = len(commands)
         self.commands, self.axis, self.seconds = commands.numpy(), axis, seconds
         self.stand_time = np.full(n, seconds)
         self.err_sum, self.err_n, self.torque_sum, self.steps = np.zeros(n), 0, np.zeros(n), 0
+        self.limit_ended = np.zeros(n, dtype=bool)
 
     def after(self, env, t, actions, rewards, dones):
         height = env.base_height.numpy()
@@ -38,6 +41,7 @@ class Tracking(Observer):
             self.err_sum += np.abs(achieved - self.commands)[np.arange(len(height)), self.axis]
             self.err_n += 1
         self.torque_sum += env.actuator.tau.abs().mean(1).numpy()
+        self.limit_ended |= env.termination_flags["joint_limit"].numpy()
         self.steps += 1
         return False
 
@@ -54,7 +58,8 @@ def rollout(env, policy, robots: int, seconds: float) -> dict:
         return x.reshape(len(COMMANDS), robots).mean(1)
 
     return {"err": per(track.err_sum / max(track.err_n, 1)), "fall": per(falls.detector.fallen.astype(float)),
-            "stand": per(track.stand_time), "torque": per(track.torque_sum / track.steps)}
+            "stand": per(track.stand_time), "torque": per(track.torque_sum / track.steps),
+            "limit_ended": per(track.limit_ended.astype(float))}
 
 
 TERRAINS = (("flat", "plane"), ("rough", "heightfield"))
@@ -78,11 +83,12 @@ def run_protocol(make, robots: int, seconds: float) -> dict:
 
 
 def report(results: dict) -> str:
-    lines = [f"{'terrain':8}{'command (vx, vy, yaw)':>24}{'err':>8}{'falls':>8}{'stand s':>9}{'|tau|':>8}"]
+    lines = [f"{'terrain':8}{'command (vx, vy, yaw)':>24}{'err':>8}{'falls':>8}{'stand s':>9}{'|tau|':>8}"
+             f"{'limit ends':>11}"]
     for terrain, r in results.items():
         for i, c in enumerate(COMMANDS):
             lines.append(f"{terrain:8}{str(tuple(float(x) for x in c)):>24}{r['err'][i]:>8.3f}{r['fall'][i]:>8.3f}"
-                         f"{r['stand'][i]:>9.2f}{r['torque'][i]:>8.2f}")
+                         f"{r['stand'][i]:>9.2f}{r['torque'][i]:>8.2f}{r['limit_ended'][i]:>11.3f}")
     m = summary(results)
     lines.append(f"eval: flat_vx_err={m['flat_vx_err']:.3f} rough_vx_err={m['rough_vx_err']:.3f} "
                  f"fall_rate={m['fall_rate']:.3f} stand_up_s={m['stand_up_s']:.2f} yaw_err={m['yaw_err']:.3f}")

@@ -7,7 +7,9 @@ commands one non-zero component at a time: vx in {0, 0.5, 1, 1.5} m/s, vy in
 {-0.3, 0.3} m/s, yaw in {-1, 1} rad/s (all commands run at once, 64 robots
 each). Per command and terrain: mean tracking error of the commanded component
 over the last 8 s, fall rate (flipped, or base below 0.12 m for 1 s after
-standing), time to stand up (base above 0.2 m; 10 s if never), mean |torque|.
+standing), time to stand up (base above 0.2 m; 10 s if never), mean |torque|, and
+the share of robots whose episode the joint-limit termination ended (`limit ends`;
+the robot lies down and stands up again, which its tracking error then counts).
 The last line is machine-readable; vx_err averages the four vx commands.
 `--true_velocity` (checkpoints only) feeds the actor the simulator's velocity
 instead of its estimate: a diagnosis of actor against estimator, not the protocol.
