@@ -122,16 +122,17 @@ def run_batch(scenario, env, policy, conditions: list[dict], trials: int, seed: 
                desc=f"{scenario.name}, {n} robots")
     record = {"height": np.stack(phase.heights), "x": np.stack(phase.xs), "vx_err": np.stack(phase.vx_err),
               "reward": phase.reward, "fallen": falls.detector.fallen, "ended": phase.ended}
-    succeeded = scenario.success(record)
+    succeeded, legs = scenario.success(record), np.stack(phase.legs)
     results = []
     for i, condition in enumerate(conditions):
         robots = np.arange(i * trials, (i + 1) * trials)
         sub = {k: (v[:, robots] if v.ndim == 2 else v[robots]) for k, v in record.items()}
         key, value = scenario.key_figure(sub)
         first = robots[0]
-        trace = {"t": np.array(phase.times), "height": record["height"][:, first],
-                 "tau_leg": np.stack(phase.legs)[:, first],
-                 "onset": float(getattr(scenario, "onset", np.zeros(n))[first])}
+        # copies: a view of one robot would keep the whole batch's arrays alive as long as the result (robustness
+        # --all kept every policy's and ran out of memory)
+        trace = {"t": np.array(phase.times), "height": record["height"][:, first].copy(),
+                 "tau_leg": legs[:, first].copy(), "onset": float(getattr(scenario, "onset", np.zeros(n))[first])}
         results.append(ConditionResult(condition["label"], float(succeeded[robots].mean()), key, value,
                                        phase.meter.figures(robots), trace))
     return results

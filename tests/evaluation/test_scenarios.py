@@ -113,6 +113,19 @@ def test_the_whole_suite_runs_and_reports_every_scenario(tmp_path):
     assert len(results["side_push"]) == 10 and all(0.0 <= r.success <= 1.0 for rows in results.values() for r in rows)
 
 
+def test_a_conditions_trace_holds_its_one_robot_not_the_whole_batch():
+    """A result outlives its batch (robustness --all keeps every policy's): a view into the batch's arrays would
+    keep all of them alive, and --all ran out of memory so."""
+    def make(num_envs, overrides):
+        return make_env(*overrides, num_envs=num_envs), lambda obs: torch.zeros(num_envs, 12)
+
+    results = run_scenario(quick(SidePush)(), make, trials=2, seed=0)
+    for r in results:
+        for key in ("t", "height", "tau_leg"):
+            assert r.trace[key].base is None, key
+        assert r.trace["tau_leg"].shape == (len(r.trace["t"]), 4)
+
+
 def test_the_soft_floor_sinks_a_standing_robot_4_cm():
     (condition,) = SoftTerrain().conditions()
     env, policy = load_exported(PolicySource.shipped("go2_sata"), EnvSettings(num_envs=4, seed=1, sim_threads=1),
