@@ -102,9 +102,12 @@ def main(argv=None) -> int:
         print(f"error: rank {runner.gpu_global_rank} lost the other ranks ({str(err).splitlines()[0]}); the job "
               "stops. The other ranks' output says why; resume from the last checkpoint with --resume.",
               file=sys.stderr)
-        # torn down here, or gloo's threads abort the interpreter's exit (SIGABRT instead of 1) in about 1 in 7
-        torch.distributed.destroy_process_group()
         return 1
+    finally:
+        # torn down before the interpreter exits, or gloo's threads abort it (SIGABRT instead of the exit code) in
+        # about 1 in 7 ends, a finished run's included
+        if torch.distributed.is_initialized():
+            torch.distributed.destroy_process_group()
     if log_dir is not None:
         print(f"Run saved in {log_dir}")
     return 0

@@ -68,6 +68,17 @@ def _wait_for(proc, text: str, timeout_s: float = 120) -> str:
     raise AssertionError(f"never saw {text!r}:\n{seen[-3000:]}")
 
 
+def test_a_finished_torchrun_job_exits_0_with_its_run_saved(tmp_path):
+    """train.py tears the process group down itself: left to the interpreter's exit, gloo's threads abort it
+    (SIGABRT, the job failed) in about 1 in 7 finished jobs."""
+    for attempt in range(3):
+        logs = tmp_path / f"logs{attempt}"
+        done = subprocess.run(torchrun(str(TRAIN), *SMALL, "--max_iterations", "1", "--log_root", str(logs)),
+                              capture_output=True, text=True, timeout=300)
+        assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
+        assert "Run saved in" in done.stdout and list((logs / "go2_sata").glob("*/model_*.pt"))
+
+
 def test_sigterm_saves_the_current_iteration_on_every_rank_and_exits(tmp_path):
     logs = tmp_path / "logs"
     job = subprocess.Popen(torchrun(str(TRAIN), *SMALL, "--max_iterations", "500", "--log_root", str(logs)),
