@@ -104,8 +104,8 @@ def main(argv=None) -> int:
               file=sys.stderr)
         return 1
     finally:
-        # torn down before the interpreter exits, or gloo's threads abort it (SIGABRT instead of the exit code) in
-        # about 1 in 7 ends, a finished run's included
+        # torn down before the interpreter exits, or gloo's threads abort it (SIGABRT instead of the exit code): about
+        # 1 in 7 ends on a lost rank, and a finished 2-rank job failed 2 of 3 three-job tests here
         if torch.distributed.is_initialized():
             torch.distributed.destroy_process_group()
     if log_dir is not None:

@@ -69,8 +69,8 @@ def _wait_for(proc, text: str, timeout_s: float = 120) -> str:
 
 
 def test_a_finished_torchrun_job_exits_0_with_its_run_saved(tmp_path):
-    """train.py tears the process group down itself: left to the interpreter's exit, gloo's threads abort it
-    (SIGABRT, the job failed) in about 1 in 7 finished jobs."""
+    """train.py tears the process group down itself: left to the interpreter's exit, gloo's threads aborted it
+    (SIGABRT, the job failed) in 2 of 3 runs of this test."""
     for attempt in range(3):
         logs = tmp_path / f"logs{attempt}"
         done = subprocess.run(torchrun(str(TRAIN), *SMALL, "--max_iterations", "1", "--log_root", str(logs)),
