@@ -69,8 +69,8 @@ class Go2SataLatencyCfg(Go2SataFastTurningCfg):
 
 
 # go2_sata_robot's stages, as the hand-made recipe had them: go2_sata_fast's world until iteration 600 (24 policy
-# steps each), then turning in place, the Go2's joint stops, the joint-limit termination, and the 0-25 ms latency
-# and the joint randomization, both ramped in to iteration 900
+# steps each), then turning in place, the Go2's joint stops, and the 0-25 ms latency and the joint randomization,
+# both ramped in to iteration 900
 ROBOT_STAGE_STEPS = 600 * 24
 ROBOT_RAMP_STEPS = 300 * 24
 
@@ -86,8 +86,10 @@ class Go2SataRobotCfg(Go2SataLatencyCfg):
     latency, ramped in over iterations 600-900; the Hill stage on the motor drivers (`actuator.hill_on_motor`:
     the torque request and its damping gain are late, the damping meets the joint velocity of the moment,
     docs/latency.md); from iteration 600 the Go2's
-    mechanical joint stops, SATA's ranges kept as the trained range (the soft-limit penalty; an episode ends
-    0.15 rad / G^2 past them, 0.15 rad at full capacity), and randomized joints (damping, log-uniform, friction
+    mechanical joint stops, SATA's ranges kept as the trained range by the soft-limit penalty alone, at four times
+    the paper's weight (no episode ends on a joint past them: with a termination 0.15 rad past them most
+    episodes of the session-36 run ended there, and its policy fell more on the Go2's stops without it,
+    docs/training.md), and randomized joints (damping, log-uniform, friction
     loss, armature, motor strength), ramped in over iterations 600-900 (from the first iteration, the robot side
     kept four runs lying down: SATA's stops are what the weak early robot stands up against); and ground
     friction from 0.4 (Unitree's simulator gives the Go2's feet 0.4; the paper's range starts at 0.5)."""
@@ -97,9 +99,7 @@ class Go2SataRobotCfg(Go2SataLatencyCfg):
     actuator: BiomechanicalActuatorCfg = field(default_factory=lambda: BiomechanicalActuatorCfg(hill_on_motor=True))
     latency: LatencyCfg = field(default_factory=lambda: LatencyCfg(substeps=(0, 5), ramp_start_steps=ROBOT_STAGE_STEPS,
                                                                    ramp_steps=ROBOT_RAMP_STEPS))
-    asset: AssetCfg = field(default_factory=lambda: AssetCfg(mechanical_stops=True, termination_margin=0.15,
-                                                             termination_margin_grows=True,
-                                                             termination_from_steps=ROBOT_STAGE_STEPS,
+    asset: AssetCfg = field(default_factory=lambda: AssetCfg(mechanical_stops=True, termination_margin=None,
                                                              mechanical_stops_from_steps=ROBOT_STAGE_STEPS))
     domain_rand: DomainRandCfg = field(default_factory=lambda: DomainRandCfg(
         friction_range=(0.4, 1.25), joint_dynamics=JointDynamicsCfg(

@@ -3,7 +3,8 @@
 go2_sata_robot's robot side starts with the turning stage: until then the robot learns to stand and walk as
 go2_sata_fast does, against SATA's joint stops, and from then on its joints stop where the Go2's do
 (`asset.mechanical_stops_from_steps`), are randomized (`domain_rand.joint_dynamics.ramp_start_steps`, opened over
-`ramp_steps`), and a joint held past the trained range ends its episode (`asset.termination_from_steps`). With
+`ramp_steps`), and the soft-limit penalty weighs more (`joint_limits`), the one thing keeping them in the
+trained range once the stops are the Go2's (go2_sata_robot has no joint-limit termination). With
 the robot side from the first iteration four from-scratch runs lay on the ground to iteration 300-500
 (docs/training.md).
 
@@ -31,6 +32,9 @@ class TurningStageCfg:
     # iteration 900; at twice the paper's its run of session 36 never did (docs/training.md)
     tracking_x: float = 20.0
     tracking_y: float = 10.0
+    # the soft-limit penalty's weight from then on (the paper's -5 until then): with the Go2's stops and no
+    # joint-limit termination this penalty alone keeps the joints in the trained range (docs/training.md)
+    joint_limits: float = -20.0
     # [m/s^2] and the yaw-rate draw of a walking command scaled into |yaw| <= this / |(vx, vy)|, a turn the gait
     # can make at that speed (0: the task's draw); see `commands.max_turn_accel`
     max_turn_accel: float = 1.0
@@ -44,7 +48,8 @@ def in_turning_stage(cfg: TurningStageCfg, policy_step: int) -> bool:
 
 def turning_reward_scales(cfg: TurningStageCfg) -> dict[str, float]:
     """The reward weights the turning stage sets (tracking yaw: on commands with a linear part)."""
-    return {"tracking_x": cfg.tracking_x, "tracking_y": cfg.tracking_y, "tracking_yaw": cfg.walking_tracking_yaw}
+    return {"tracking_x": cfg.tracking_x, "tracking_y": cfg.tracking_y, "tracking_yaw": cfg.walking_tracking_yaw,
+            "joint_limits": cfg.joint_limits}
 
 
 def ramp_fraction(step: int, start: int, steps: int) -> float:

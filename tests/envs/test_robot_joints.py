@@ -1,6 +1,7 @@
 """go2_sata_robot's joints: the Go2's mechanical stops with SATA's ranges as the trained range, the joint model
 randomized per robot through per-world model fields and ramped in from its stage, the termination margin that
-grows with G and the termination's own stage."""
+grows with G and the termination's own stage (go2_sata_robot has none; the session-36 world it was trained in
+still does, and its shipped policy is judged there)."""
 
 import numpy as np
 import pytest
@@ -13,9 +14,11 @@ FLAT = ["terrain.mesh_type=plane", "sim.threads=1"]
 FRONT_THIGH = 1  # FL_thigh_joint in motor order
 
 
-# go2_sata_robot's last stage: its joints randomized and the joint-limit termination on from the first step
+# go2_sata_robot's last stage: its joints randomized and the Go2's stops from the first step
 LAST_STAGE = ["domain_rand.joint_dynamics.ramp_start_steps=0", "domain_rand.joint_dynamics.ramp_steps=0",
-              "asset.termination_from_steps=0", "asset.mechanical_stops_from_steps=0"]
+              "asset.mechanical_stops_from_steps=0"]
+# the joint-limit termination of go2_sata_robot_scratch's world (session 36): 0.15 rad / G^2 past the range
+TERMINATION = ["asset.termination_margin=0.15", "asset.termination_margin_grows=true"]
 
 
 def robot_env(*overrides, num_envs=8):
@@ -99,11 +102,19 @@ def test_joint_models_stay_the_mjcfs_until_their_stage_and_open_over_its_ramp():
     assert damping_spread(env, robots) > 0.5 * (2.5 - 0.01)
 
 
-def test_go2_sata_robot_gets_the_go2s_stops_random_joints_and_the_joint_limit_end_from_iteration_600():
+def test_go2_sata_robot_gets_the_go2s_stops_and_random_joints_from_iteration_600_and_no_joint_limit_end():
     cfg = task_registry.get_env_cfg("go2_sata_robot")
     joints, asset = cfg.domain_rand.joint_dynamics, cfg.asset
-    assert asset.termination_from_steps == asset.mechanical_stops_from_steps == joints.ramp_start_steps == 600 * 24
+    assert asset.mechanical_stops_from_steps == joints.ramp_start_steps == 600 * 24
     assert joints.ramp_start_steps + joints.ramp_steps == 900 * 24
+    assert asset.termination_margin is None
+
+
+def test_a_joint_far_past_the_trained_range_ends_no_episode_of_go2_sata_robot():
+    env = robot_env("growth.fixed_G=1.0", "domain_rand.joint_dynamics.randomize=false", *LAST_STAGE, num_envs=2)
+    thigh_held_past_the_trained_range(env, 1.0)
+    env.check_termination()
+    assert not env.termination_flags["joint_limit"].any()
 
 
 def test_nominal_evaluation_keeps_the_mjcfs_joints():
@@ -138,7 +149,8 @@ def thigh_held_past_the_trained_range(env, by: float) -> None:
 
 
 def test_the_termination_margin_past_the_trained_range_shrinks_to_its_value_as_g_grows():
-    env = robot_env("growth.fixed_G=0.5", "domain_rand.joint_dynamics.randomize=false", *LAST_STAGE, num_envs=2)
+    env = robot_env("growth.fixed_G=0.5", "domain_rand.joint_dynamics.randomize=false", *LAST_STAGE, *TERMINATION,
+                    num_envs=2)
     thigh_held_past_the_trained_range(env, 0.3)  # inside the G = 0.5 margin (0.6 rad)
     env.check_termination()
     assert not env.termination_flags["joint_limit"].any()
@@ -148,7 +160,7 @@ def test_the_termination_margin_past_the_trained_range_shrinks_to_its_value_as_g
 
 
 def test_a_joint_past_the_trained_range_ends_no_episode_before_the_terminations_stage():
-    env = robot_env("growth.fixed_G=1.0", "domain_rand.joint_dynamics.randomize=false",
+    env = robot_env("growth.fixed_G=1.0", "domain_rand.joint_dynamics.randomize=false", *TERMINATION,
                     "asset.termination_from_steps=5", num_envs=2)
     thigh_held_past_the_trained_range(env, 0.5)  # past the full-capacity margin (0.15 rad)
     env.policy_step = 4

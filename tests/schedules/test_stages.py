@@ -39,19 +39,20 @@ def test_the_turning_stage_pays_its_yaw_weights_from_its_step_and_a_resume_keeps
     assert pure_turn_yaw_weights(resumed) == ({25.0}, {10.0}) and short_lin_commands(resumed) == 0.0
 
 
-def test_the_turning_stage_doubles_the_linear_tracking_weights_from_its_step_and_a_resume_keeps_them(make_env):
+def test_the_turning_stage_doubles_the_linear_tracking_weights_and_quadruples_the_soft_limit_penalty_from_its_step(
+        make_env):
     def linear_weights(env):
-        return round(env._reward_scale("tracking_x") / DT, 6), round(env._reward_scale("tracking_y") / DT, 6)
+        return tuple(round(env._reward_scale(name) / DT, 6) for name in ("tracking_x", "tracking_y", "joint_limits"))
 
     stage = ("turning.from_steps=2", "growth.fixed_G=1.0")
     env = make_env(*stage, num_envs=4)
     env.step(torch.zeros(env.num_envs, env.num_actions))
-    assert linear_weights(env) == (10.0, 5.0)  # the paper's, before the stage
+    assert linear_weights(env) == (10.0, 5.0, -5.0)  # the paper's, before the stage
     env.step(torch.zeros(env.num_envs, env.num_actions))
-    assert linear_weights(env) == (20.0, 10.0)
-    resumed = make_env(*stage, num_envs=4)
+    assert linear_weights(env) == (20.0, 10.0, -20.0)
+    resumed = make_env(*stage, num_envs=4)  # and a resume keeps them
     resumed.load_state_dict(env.state_dict())
-    assert linear_weights(resumed) == (20.0, 10.0)
+    assert linear_weights(resumed) == (20.0, 10.0, -20.0)
 
 
 def centripetal(env):
@@ -118,6 +119,7 @@ def test_evaluation_runs_go2_sata_robot_in_its_last_stage_with_its_whole_latency
     deployment_overrides(EnvSettings(), env_cfg, train_cfg, [], trained_latency=True)
     assert env_cfg.rewards.scales.tracking_yaw == 25.0 and env_cfg.rewards.pure_turn_tracking_yaw == 25.0
     assert env_cfg.rewards.scales.tracking_x == 20.0 and env_cfg.rewards.scales.tracking_y == 10.0
+    assert env_cfg.rewards.scales.joint_limits == -20.0
     assert env_cfg.commands.min_lin_vel_norm == 0.25 and env_cfg.commands.max_turn_accel == 1.0
     assert env_cfg.turning.from_steps == 0 and env_cfg.latency.ramp_start_steps == 0
     assert tuple(env_cfg.latency.substeps) == (0, 5) and env_cfg.latency.ramp_steps == 0

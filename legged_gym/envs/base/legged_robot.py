@@ -276,7 +276,7 @@ class LeggedRobot:
                               f"(0: no cap), so cannot be negative; got {list(turn_accel.values())}.")
         missing = [n for n in turning_reward_scales(turning) if n not in self.reward_functions]
         if turning.from_steps and missing:
-            raise ConfigError(f"turning.from_steps sets the tracking weights, but this task has no {missing[0]} "
+            raise ConfigError(f"turning.from_steps sets reward weights, but this task has no {missing[0]} "
                               f"reward (rewards.scales.{missing[0]} = 0); give it one or set turning.from_steps=0.")
 
     def _enter_stages(self) -> None:
@@ -416,11 +416,8 @@ class LeggedRobot:
         self.commands[env_ids] = commands
 
     def check_termination(self) -> None:
-        margin = self.cfg.asset.termination_margin
-        if self.cfg.asset.termination_margin_grows:
-            margin /= max(self.G, 1e-3) ** 2
         flipped = self.projected_gravity[:, 2] > 0
-        outside = ((self.dof_pos < self.dof_limits[:, 0] - margin) | (self.dof_pos > self.dof_limits[:, 1] + margin)).any(1)
+        outside = self._past_termination_margin()
         substeps = round(self.step_dt / self.cfg.sim.dt)
         self.beyond_substeps = torch.where(outside, self.beyond_substeps + substeps, 0)
         ends = self.policy_step >= self.cfg.asset.termination_from_steps
@@ -429,6 +426,15 @@ class LeggedRobot:
         self.termination_flags = {"flipped": flipped, "joint_limit": beyond, "diverged": self.diverged,
                                   "time_out": self.time_out_buf}
         self.reset_buf = flipped | beyond | self.diverged | self.time_out_buf
+
+    def _past_termination_margin(self) -> torch.Tensor:
+        """Which robots have a joint past the trained range by more than the termination margin."""
+        margin = self.cfg.asset.termination_margin
+        if margin is None:
+            return torch.zeros(self.num_envs, dtype=torch.bool)
+        if self.cfg.asset.termination_margin_grows:
+            margin /= max(self.G, 1e-3) ** 2
+        return ((self.dof_pos < self.dof_limits[:, 0] - margin) | (self.dof_pos > self.dof_limits[:, 1] + margin)).any(1)
 
     def compute_reward(self) -> None:
         """The weighted terms of this step (kept in `reward_terms`, before any clipping) and their sum."""

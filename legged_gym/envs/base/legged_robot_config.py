@@ -43,7 +43,9 @@ class AssetCfg:
     front_thigh_range: tuple[float, float] = (0.0, 1.5)
     rear_thigh_range: tuple[float, float] = (0.0, 2.0)
     calf_range: tuple[float, float] = (-2.7227, -0.83776)
-    termination_margin: float = 0.05  # [rad] beyond a limit ends the episode...
+    # [rad] beyond a limit ends the episode... (None: no joint-limit termination, the trained range is the
+    # soft-limit penalty's alone, as on a robot, whose stops are the mechanical ones)
+    termination_margin: float | None = 0.05
     # ...once held there this long [s]. MuJoCo resolves a limit impact over a few substeps (a joint at
     # 25-30 rad/s overshoots its stop by up to 0.3 rad for up to 7 substeps, measured), where Isaac Gym's
     # limits barely yield; counting the overshoot ended 73-90% of episodes. 0: terminate at once.
