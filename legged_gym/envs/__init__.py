@@ -87,9 +87,9 @@ class Go2SataRobotCfg(Go2SataLatencyCfg):
     the torque request and its damping gain are late, the damping meets the joint velocity of the moment,
     docs/latency.md); from iteration 600 the Go2's
     mechanical joint stops, SATA's ranges kept as the trained range by the soft-limit penalty alone, at four times
-    the paper's weight (no episode ends on a joint past them: with a termination 0.15 rad past them most
-    episodes of the session-36 run ended there, and its policy fell more on the Go2's stops without it,
-    docs/training.md), and randomized joints (damping, log-uniform, friction
+    the paper's weight (no episode ends on a joint past them, as on the robot: with an end 0.15 rad past them
+    half the episodes of the session-36 run ended there, and the run without it had the better rough ground
+    and latency row, docs/training.md), and randomized joints (damping, log-uniform, friction
     loss, armature, motor strength), ramped in over iterations 600-900 (from the first iteration, the robot side
     kept four runs lying down: SATA's stops are what the weak early robot stands up against); and ground
     friction from 0.4 (Unitree's simulator gives the Go2's feet 0.4; the paper's range starts at 0.5)."""

@@ -45,10 +45,10 @@ asset:
   calf_range:
   - -2.7227
   - -0.83776
-  termination_margin: 0.15
+  termination_margin: null
   termination_hold_s: 0.05
-  termination_margin_grows: true
-  termination_from_steps: 14400
+  termination_margin_grows: false
+  termination_from_steps: 0
   soft_limit_fraction: 0.9
   mechanical_stops: true
   mechanical_stops_from_steps: 14400
@@ -98,6 +98,7 @@ turning:
   walking_tracking_yaw: 25.0
   tracking_x: 20.0
   tracking_y: 10.0
+  joint_limits: -20.0
   max_turn_accel: 1.0
   min_lin_vel_norm: 0.25
   pure_turn_share: 0.0
