@@ -6,7 +6,7 @@ tracking error of the commanded component over the last 80 % of the rollout,
 fall rate (flipped, or base below 0.12 m for 1 s after standing), time to stand
 up (base above 0.2 m; the rollout's length if never), mean |torque|, and the share of robots whose episode the
 joint-limit termination ended (a robot it resets lies down and stands up again, so its tracking error counts the
-stand-up; a task trained on the Go2's mechanical stops keeps its trained range by that termination alone).
+stand-up; 0 throughout in a world with none, go2_sata_robot's recipe since session 39).
 """
 
 import time

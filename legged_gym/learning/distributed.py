@@ -87,6 +87,14 @@ class DistributedRunner(OnPolicyRunner):
                 timeout=timedelta(seconds=self.cfg.get("dist_timeout_s", 300.0)))
 
 
+def end_process_group() -> None:
+    """Tear the process group down, if one was started, before the interpreter exits: left to the exit, gloo's
+    threads abort it (SIGABRT instead of the exit code) in about 1 in 7 ends on a lost rank, and a finished 2-rank
+    job failed 2 of 3 three-job tests here."""
+    if torch.distributed.is_initialized():
+        torch.distributed.destroy_process_group()
+
+
 class StopRequest:
     """SIGTERM (a scheduler's preemption or time limit), and under torchrun also Ctrl-C, asks training to stop;
     before each update the ranks agree whether any of them was asked, so that all stop at the same iteration."""

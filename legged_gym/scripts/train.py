@@ -24,7 +24,8 @@ import sys
 import torch
 
 from legged_gym.envs import task_registry
-from legged_gym.learning.distributed import DistributedRunner, StopRequest, TrainingStopped, ranks_from_env, share_work
+from legged_gym.learning.distributed import (DistributedRunner, StopRequest, TrainingStopped, end_process_group,
+                                             ranks_from_env, share_work)
 from legged_gym.learning.warm_start import load_widened
 from legged_gym.utils import cli
 from legged_gym.utils.config import dump_yaml
@@ -104,10 +105,7 @@ def main(argv=None) -> int:
               file=sys.stderr)
         return 1
     finally:
-        # torn down before the interpreter exits, or gloo's threads abort it (SIGABRT instead of the exit code): about
-        # 1 in 7 ends on a lost rank, and a finished 2-rank job failed 2 of 3 three-job tests here
-        if torch.distributed.is_initialized():
-            torch.distributed.destroy_process_group()
+        end_process_group()
     if log_dir is not None:
         print(f"Run saved in {log_dir}")
     return 0

@@ -6,6 +6,7 @@ from pathlib import Path
 
 import torch
 
+from legged_gym.learning.distributed import end_process_group
 from legged_gym.scripts import train
 
 
@@ -19,8 +20,7 @@ def main() -> None:
                 "estimator_optimizer": alg.estimator_optimizer.state_dict()["state"],
                 "num_envs": runner.env.num_envs, "growth_step": runner.env.growth.step_count},
                out / f"rank{runner.gpu_global_rank}.pt")
-    if torch.distributed.is_initialized():  # torn down as train.main does: left to the interpreter's exit, gloo can abort it
-        torch.distributed.destroy_process_group()
+    end_process_group()  # as train.main does
 
 
 if __name__ == "__main__":
