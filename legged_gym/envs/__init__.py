@@ -68,11 +68,12 @@ class Go2SataLatencyCfg(Go2SataFastTurningCfg):
     latency: LatencyCfg = field(default_factory=lambda: LatencyCfg(substeps=(0, 5)))
 
 
-# go2_sata_robot's stages, as the hand-made recipe had them: go2_sata_fast's world until iteration 600 (24 policy
-# steps each), then turning in place, the Go2's joint stops, and the 0-25 ms latency and the joint randomization,
-# both ramped in to iteration 900
+# go2_sata_robot's stages: go2_sata_fast's world until iteration 600 (24 policy steps each), then turning in
+# place, the Go2's joint stops and the 0-25 ms latency ramped in to iteration 900, as the hand-made recipe had
+# them; then the joint randomization ramped in to 1200, so that the gait meets its latency first
 ROBOT_STAGE_STEPS = 600 * 24
 ROBOT_RAMP_STEPS = 300 * 24
+ROBOT_JOINTS_STEPS = ROBOT_STAGE_STEPS + ROBOT_RAMP_STEPS
 
 
 @dataclass
@@ -90,8 +91,9 @@ class Go2SataRobotCfg(Go2SataLatencyCfg):
     the paper's weight (no episode ends on a joint past them, as on the robot: with an end 0.15 rad past them
     half the episodes of the session-36 run ended there, and the run without it had the better rough ground
     and latency row, docs/training.md), and randomized joints (damping, log-uniform, friction
-    loss, armature, motor strength), ramped in over iterations 600-900 (from the first iteration, the robot side
-    kept four runs lying down: SATA's stops are what the weak early robot stands up against); and ground
+    loss, armature, motor strength), ramped in over iterations 900-1200, after the latency (ramped in with it,
+    600-900, the run fell short at 20-25 ms; from the first iteration the robot side kept four runs lying down:
+    SATA's stops are what the weak early robot stands up against); and ground
     friction from 0.4 (Unitree's simulator gives the Go2's feet 0.4; the paper's range starts at 0.5)."""
     rewards: RewardsCfg = field(default_factory=RewardsCfg)
     commands: CommandsCfg = field(default_factory=CommandsCfg)
@@ -103,7 +105,7 @@ class Go2SataRobotCfg(Go2SataLatencyCfg):
                                                              mechanical_stops_from_steps=ROBOT_STAGE_STEPS))
     domain_rand: DomainRandCfg = field(default_factory=lambda: DomainRandCfg(
         friction_range=(0.4, 1.25), joint_dynamics=JointDynamicsCfg(
-            randomize=True, log_damping=True, ramp_start_steps=ROBOT_STAGE_STEPS, ramp_steps=ROBOT_RAMP_STEPS)))
+            randomize=True, log_damping=True, ramp_start_steps=ROBOT_JOINTS_STEPS, ramp_steps=ROBOT_RAMP_STEPS)))
 
 
 # the hand-made recipe's std handling: the paper's entropy bonus while the robot learns to stand and walk, none in

@@ -102,11 +102,12 @@ def test_joint_models_stay_the_mjcfs_until_their_stage_and_open_over_its_ramp():
     assert damping_spread(env, robots) > 0.5 * (2.5 - 0.01)
 
 
-def test_go2_sata_robot_gets_the_go2s_stops_and_random_joints_from_iteration_600_and_no_joint_limit_end():
+def test_go2_sata_robot_gets_the_go2s_stops_from_iteration_600_random_joints_from_900_and_no_joint_limit_end():
     cfg = task_registry.get_env_cfg("go2_sata_robot")
     joints, asset = cfg.domain_rand.joint_dynamics, cfg.asset
-    assert asset.mechanical_stops_from_steps == joints.ramp_start_steps == 600 * 24
-    assert joints.ramp_start_steps + joints.ramp_steps == 900 * 24
+    assert asset.mechanical_stops_from_steps == 600 * 24
+    assert joints.ramp_start_steps == cfg.latency.ramp_start_steps + cfg.latency.ramp_steps == 900 * 24
+    assert joints.ramp_start_steps + joints.ramp_steps == 1200 * 24
     assert asset.termination_margin is None
 
 

@@ -157,7 +157,7 @@ domain_rand:
     motor_strength_range:
     - 0.9
     - 1.1
-    ramp_start_steps: 14400
+    ramp_start_steps: 21600
     ramp_steps: 7200
 obs_scales:
   lin_vel: 2.0

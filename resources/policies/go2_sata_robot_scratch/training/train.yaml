@@ -1,6 +1,6 @@
 runner:
   num_steps_per_env: 24
-  max_iterations: 900
+  max_iterations: 565
   save_interval: 50
   experiment_name: go2_sata_robot
   run_name: ''
