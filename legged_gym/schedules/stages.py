@@ -2,9 +2,10 @@
 
 go2_sata_robot's robot side starts with the turning stage: until then the robot learns to stand and walk as
 go2_sata_fast does, against SATA's joint stops, and from then on its joints stop where the Go2's do
-(`asset.mechanical_stops_from_steps`), are randomized once the latency is in (`domain_rand.joint_dynamics.
-ramp_start_steps`, opened over `ramp_steps`), and the soft-limit penalty weighs more (`joint_limits`), the one thing keeping them in the
-trained range once the stops are the Go2's (go2_sata_robot has no joint-limit termination). With
+(`asset.mechanical_stops_from_steps`) and the soft-limit penalty weighs more (`joint_limits`), the one thing
+keeping them in the trained range once the stops are the Go2's (go2_sata_robot has no joint-limit
+termination); once the latency is in, its joints are randomized (`domain_rand.joint_dynamics.ramp_start_steps`,
+opened over `ramp_steps`). With
 the robot side from the first iteration four from-scratch runs lay on the ground to iteration 300-500
 (docs/training.md).
 
