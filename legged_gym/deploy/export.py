@@ -137,6 +137,7 @@ def joint_dynamics_entry(env) -> dict:
         entry["ranges"] = {"damping": list(jd.damping_range), "friction_loss": list(jd.friction_range),
                            "armature": list(jd.armature_range), "motor_strength": list(jd.motor_strength_range)}
         entry["damping_draw"] = "log-uniform" if jd.log_damping else "uniform"
+        entry["nominal_share"] = jd.nominal_share
     return entry
 
 

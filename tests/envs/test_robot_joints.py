@@ -124,11 +124,22 @@ def test_nominal_evaluation_keeps_the_mjcfs_joints():
     assert np.allclose(env.sim.batch.expand("dof_damping")[:, env.sim.dof_adr], 0.01)
 
 
+def test_a_nominal_share_of_the_resets_keeps_the_mjcfs_joints_the_rest_are_drawn():
+    env = robot_env("growth.fixed_G=1.0", *LAST_STAGE, "domain_rand.joint_dynamics.nominal_share=0.3", num_envs=2000)
+    nominal = torch.from_numpy(env.sim.nominal_joint_dynamics()).float()
+    kept = (env.joint_dynamics == nominal).all(1)
+    assert kept.float().mean().item() == pytest.approx(0.3, abs=0.04)
+    assert (env.joint_dynamics[~kept, 1] != nominal[1]).all()  # the others' friction loss is drawn
+    assert np.allclose(env.sim.batch.expand("dof_damping")[kept.numpy()][:, env.sim.dof_adr], 0.01)
+
+
 def test_bad_joint_model_ranges_are_a_config_error():
     with pytest.raises(ConfigError, match="domain_rand.joint_dynamics"):
         robot_env("domain_rand.joint_dynamics.damping_range=[1.0,0.5]")
     with pytest.raises(ConfigError, match="log_damping"):
         robot_env("domain_rand.joint_dynamics.damping_range=[0,2]", *LAST_STAGE)
+    with pytest.raises(ConfigError, match="nominal_share"):
+        robot_env("domain_rand.joint_dynamics.nominal_share=1.5", *LAST_STAGE)
 
 
 def test_go2_sata_robot_draws_the_damping_log_uniformly_and_the_rest_uniformly():

@@ -156,12 +156,17 @@ class LeggedRobot:
 
     def _draw_joint_dynamics(self, env_ids: torch.Tensor) -> None:
         """New joints for robots `env_ids` (`domain_rand.joint_dynamics`): between the MJCF's and a draw over the
-        ranges, by G times the share of the ranges' ramp done."""
+        ranges (the MJCF's itself for a `nominal_share` of them), by G times the share of the ranges' ramp done."""
         jd = self.cfg.domain_rand.joint_dynamics
         if not jd.randomize or len(env_ids) == 0:
             return
         drawn = self._joint_draw(jd, len(env_ids))
         nominal = torch.from_numpy(self.sim.nominal_joint_dynamics()).float()
+        if not 0 <= jd.nominal_share <= 1:
+            raise ConfigError(f"domain_rand.joint_dynamics.nominal_share is a share of the resets, 0 to 1; got "
+                              f"{jd.nominal_share}.")
+        if jd.nominal_share > 0:
+            drawn[torch.rand(len(env_ids), generator=self.gen) < jd.nominal_share] = nominal
         opened = self.G * ramp_fraction(self.policy_step, jd.ramp_start_steps, jd.ramp_steps)
         self.joint_dynamics[env_ids] = nominal + (drawn - nominal) * opened
         self.sim.set_joint_dynamics(env_ids.numpy(), self.joint_dynamics[env_ids].double().numpy())
