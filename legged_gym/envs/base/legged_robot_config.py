@@ -112,8 +112,8 @@ class JointDynamicsCfg:
     friction_range: tuple[float, float] = (0.0, 0.3)  # [N m]
     armature_range: tuple[float, float] = (0.005, 0.02)  # [kg m^2]
     motor_strength_range: tuple[float, float] = (0.9, 1.1)
-    # the share of resets that keep the MJCF's joints (undamped, no friction: the latency row and `--nominal`
-    # judge them, and the draw almost never comes near, its friction loss rarely under 0.03 N m)
+    # the share of resets that keep the MJCF's joints (damping 0.01, no friction loss: the latency row and
+    # `--nominal` judge them, and about one draw in 35 comes within 0.05 N m s/rad and 0.03 N m of them)
     nominal_share: float = 0.0
     # policy steps into the run before the ranges start to open from the MJCF's, and over which they open
     # (a draw's spread is G x the ramp's share); 0 and 0: open from the first step
