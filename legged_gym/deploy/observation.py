@@ -4,9 +4,7 @@ deploy.json (`spec.py`) lists each observation and history entry with
 its `source`; this module maps a source to the quantity it names, scales it,
 concatenates the entries in order and clips the observation. The history
 keeps the newest frame last, starts as copies of the first frame, gets the
-current frame before the policy is called, and is not clipped. The past joint
-velocities (`joints.velocity_past`) are the readings of the previous policy
-steps, newest first, copies of the first reading until there are enough.
+current frame before the policy is called, and is not clipped.
 """
 
 from dataclasses import dataclass
@@ -17,7 +15,6 @@ import numpy as np
 from legged_gym.utils.errors import ConfigError
 
 SENT_SOURCE = "actuator.tau_sent"  # the torques the robot side sent at the last substeps, newest first
-PAST_SOURCE = "joints.velocity_past"  # the joint velocities of the previous policy steps, newest first
 
 
 @dataclass
@@ -70,23 +67,14 @@ class ObservationBuilder:
         self.frame_entries = spec["history"]["frame"]
         self.length = spec["history"]["length"]
         self.q_default = np.asarray(spec["default_joint_pos"], dtype=np.float64)
-        joints = len(self.q_default)
-        self.past_frames = max((e["size"] // joints for e in self.entries if e["source"] == PAST_SOURCE), default=0)
         self.history = None
-        self.qdot_past = None
 
     def reset(self) -> None:
         self.history = None
-        self.qdot_past = None
 
     def __call__(self, state: RobotState, own: ActuatorState, cmd) -> tuple[np.ndarray, np.ndarray]:
         """(observation, flattened history) for this policy step; pushes the current frame."""
         values = source_values(state, own, np.asarray(cmd, dtype=np.float64), self.q_default)
-        if self.past_frames:
-            if self.qdot_past is None:
-                self.qdot_past = np.tile(state.qdot, (self.past_frames, 1))
-            values[PAST_SOURCE] = self.qdot_past.reshape(-1)
-            self.qdot_past = np.vstack([state.qdot[None], self.qdot_past[:-1]])
         obs = self._concat(self.entries, values).clip(-self.clip, self.clip)
         frame = self._concat(self.frame_entries, values)
         if self.history is None:

@@ -2,9 +2,8 @@
 (the paper's method with its growth compressed 4x), go2_sata_fast_turning (both changes), go2_sata_robot
 (that recipe for a real Go2: actuation latency, its Hill stage on the motors, the Go2's joint stops and randomized
 joints), go2_sata_robot_sent (the
-latency with the whole torque on the wire and the torques still in flight in its observation; not the paper),
-go2_sata_robot_history (go2_sata_robot's recipe with the sent torques and the last joint velocities in its
-observation; not the paper) and go2_position (the position-based baseline)."""
+latency with the whole torque on the wire and the torques still in flight in its observation; not the paper) and
+go2_position (the position-based baseline)."""
 
 from dataclasses import dataclass, field
 
@@ -14,7 +13,7 @@ from legged_gym.envs.base.legged_robot_config import (AssetCfg, CommandsCfg, Dom
 from legged_gym.envs.base.legged_robot_ppo_config import AlgorithmCfg, LeggedRobotPPOCfg, RunnerCfg
 from legged_gym.envs.go2.go2_position import Go2Position
 from legged_gym.envs.go2.go2_position_config import Go2PositionCfg
-from legged_gym.envs.go2.go2_sata import Go2Sata, Go2SataJointHistory, Go2SataSent
+from legged_gym.envs.go2.go2_sata import Go2Sata, Go2SataSent
 from legged_gym.envs.go2.go2_sata_config import Go2SataCfg
 from legged_gym.schedules import GrowthCfg, TurningStageCfg
 from legged_gym.utils.task_registry import task_registry
@@ -131,5 +130,4 @@ task_registry.register("go2_sata_fast", Go2Sata, Go2SataFastCfg, LeggedRobotPPOC
 task_registry.register("go2_sata_fast_turning", Go2Sata, Go2SataFastTurningCfg, LeggedRobotPPOCfg)
 task_registry.register("go2_sata_robot", Go2Sata, Go2SataRobotCfg, Go2SataRobotPPOCfg)
 task_registry.register("go2_sata_robot_sent", Go2SataSent, Go2SataLatencyCfg, LeggedRobotPPOCfg)
-task_registry.register("go2_sata_robot_history", Go2SataJointHistory, Go2SataRobotCfg, Go2SataRobotPPOCfg)
 task_registry.register("go2_position", Go2Position, Go2PositionCfg, LeggedRobotPPOCfg)

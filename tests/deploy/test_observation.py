@@ -22,8 +22,7 @@ def recorded_state(env, i: int) -> tuple[RobotState, ActuatorState]:
                           sent=n(env.actuator.sent(frames).flatten(1)) if (frames := env._sent_frames()) else None))
 
 
-@pytest.mark.parametrize("task", ["go2_sata", "go2_position", "go2_sata_robot", "go2_sata_robot_sent",
-                                  "go2_sata_robot_history"])
+@pytest.mark.parametrize("task", ["go2_sata", "go2_position", "go2_sata_robot", "go2_sata_robot_sent"])
 def test_observation_and_history_from_deploy_json_match_the_env(task, tmp_path):
     env = task_registry.make_env(task, overrides=["env.num_envs=2", "terrain.mesh_type=plane", "sim.threads=1",
                                                   "noise.add_noise=false", "domain_rand.obs_loss_prob=0.0"])

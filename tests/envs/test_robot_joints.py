@@ -186,19 +186,3 @@ def test_a_joint_past_the_trained_range_ends_no_episode_before_the_terminations_
 def test_a_negative_stage_step_is_a_config_error():
     with pytest.raises(ConfigError, match="asset.termination_from_steps count policy steps"):
         robot_env("asset.termination_from_steps=-1")
-
-
-def test_the_joint_history_observes_the_last_five_steps_velocities_newest_first_and_a_reset_fills_them():
-    env = task_registry.make_env("go2_sata_robot_history", overrides=["env.num_envs=2", *FLAT, *LAST_STAGE])
-    gen = torch.Generator().manual_seed(0)
-    past = lambda: env.get_observations()["critic"][:, env.obs_slices["qdot_past"]].reshape(2, 5, 12)  # noqa: E731
-    seen = [env.dof_vel.clone()]
-    assert torch.allclose(past(), seen[0][:, None].expand(2, 5, 12) * env.cfg.obs_scales.dof_vel)
-    for _ in range(6):
-        env.step(torch.randn(2, env.num_actions, generator=gen) * 3)
-        seen.insert(0, env.dof_vel.clone())
-    expected = torch.stack(seen[1:6], 1) * env.cfg.obs_scales.dof_vel  # the five before the current one
-    assert torch.allclose(past(), expected, atol=1e-6) and not torch.allclose(past()[:, 0], past()[:, 4])
-    env.reset_idx(torch.tensor([0]))
-    env.compute_observations()
-    assert torch.allclose(past()[0], env.dof_vel[0].expand(5, 12) * env.cfg.obs_scales.dof_vel)

@@ -16,7 +16,7 @@ import torch
 from tensordict import TensorDict
 
 from legged_gym.envs.base.legged_robot import LeggedRobot
-from legged_gym.envs.go2.observations import HISTORY_FRAME, PAST_FRAMES, SENT_SOURCE, TERMS
+from legged_gym.envs.go2.observations import HISTORY_FRAME, SENT_SOURCE, TERMS
 
 
 class Go2Robot(LeggedRobot):
@@ -42,8 +42,6 @@ class Go2Robot(LeggedRobot):
         self.history = torch.zeros(self.num_envs, self.cfg.estimator.history_length,
                                    sum(self.observation_size(n) for n in HISTORY_FRAME))
         self.fresh = torch.ones(self.num_envs, dtype=torch.bool)
-        self.qdot_past = (torch.zeros(self.num_envs, PAST_FRAMES, self.num_actions)
-                          if "qdot_past" in self.OBS_LAYOUT else None)  # newest first
         sizes = {t: self.observation_size(t) for t in self.OBS_LAYOUT}
         self.obs_slices, start = {}, 0
         for t in self.OBS_LAYOUT:
@@ -77,8 +75,6 @@ class Go2Robot(LeggedRobot):
 
     def compute_observations(self):
         """The layout's observation, scaled and noised, its loss, the estimator history and the critic."""
-        if self.qdot_past is not None:
-            self.qdot_past[self.fresh] = self.dof_vel[self.fresh, None]
         clean = torch.cat([TERMS[name].env_source(self) for name in self.OBS_LAYOUT], 1) * self.obs_scale
         clip = self.cfg.obs_scales.clip_observations
         noisy = clean
@@ -91,8 +87,6 @@ class Go2Robot(LeggedRobot):
         self._push_history(torch.cat([noisy[:, at[t]] if t in at else TERMS[t].env_source(self) * scale(t)
                                       for t in HISTORY_FRAME], 1))
         self.fresh[:] = False
-        if self.qdot_past is not None:
-            self.qdot_past = torch.cat([self.dof_vel[:, None], self.qdot_past[:, :-1]], 1)
         critic = torch.cat([clean.clamp(-clip, clip), self.base_height[:, None], *self._privileged()], 1)
         self.obs_dict = TensorDict({
             "policy": self.policy_obs,

@@ -75,12 +75,3 @@ class Go2SataSent(Go2Sata):
     way to the motors, so one gait must serve every latency; this observation shows them."""
 
     OBS_LAYOUT = Go2Sata.OBS_LAYOUT + ("tau_sent",)
-
-
-class Go2SataJointHistory(Go2SataSent):
-    """Not the paper: Go2SataSent's observation plus the joint velocities of the last 5 policy steps
-    (`qdot_past`, 60 values). With the torques sent over the same 25 ms the actor sees what each joint did with
-    the torque it got, so a policy without memory can tell a damped joint from a free one and the latency from
-    both, which the paper's single frame cannot (docs/training.md, "The joint history")."""
-
-    OBS_LAYOUT = Go2SataSent.OBS_LAYOUT + ("qdot_past",)

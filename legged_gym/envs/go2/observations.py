@@ -14,11 +14,6 @@ ACC_SCALE = 0.1  # IMU specific force [m/s^2] to O(1) estimator inputs
 # torque not yet at the motors is among the last 5 sent
 SENT_FRAMES = 5
 SENT_SOURCE = "actuator.tau_sent"
-# policy steps of joint velocities a policy may observe besides the current one: with the sent torques, the
-# torque that went into each joint and the motion that came out over the last 25 ms (at 200 Hz), which is what
-# tells a damped joint from a free one
-PAST_FRAMES = 5
-PAST_SOURCE = "joints.velocity_past"
 
 
 @dataclass(frozen=True)
@@ -61,9 +56,6 @@ TERMS = {t.name: t for t in (
             SENT_SOURCE, "joint", "N m", f"the actuator's torques at the last {SENT_FRAMES} physics substeps, newest "
             "first, as sent to the motors: the ones actuation latency still holds back are among them; zeros before "
             "the first step", frames=SENT_FRAMES),
-    ObsTerm("qdot_past", True, lambda s: s.dof_vel, lambda n: n.dof_vel, lambda env: env.qdot_past.flatten(1),
-            PAST_SOURCE, "joint", "rad/s", f"the joint velocities of the previous {PAST_FRAMES} policy steps, newest "
-            "first; copies of the current ones after a reset", frames=PAST_FRAMES),
     ObsTerm("acc", False, lambda s: ACC_SCALE, None, lambda env: env.imu_acc,
             "imu.accelerometer", "base (IMU site)", "m/s^2", "specific force as an accelerometer reads it: "
             "gravity included, +9.81 on z when the robot rests level"),
