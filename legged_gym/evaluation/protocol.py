@@ -95,6 +95,21 @@ def report(results: dict) -> str:
     return "\n".join(lines)
 
 
+def mean_over_seeds(runs: list) -> dict:
+    """The per-command figures averaged over `runs` (one protocol result per seed): every figure the bars judge
+    is a mean of per-command figures, so `summary` of this is the mean of the runs' summaries."""
+    return {terrain: {key: np.mean([run[terrain][key] for run in runs], axis=0) for key in runs[0][terrain]}
+            for terrain in runs[0]}
+
+
+def seed_spread(seeds: list, runs: list) -> str:
+    """One line: each of the five figures' lowest and highest value over the seeds."""
+    figures = [summary(run) for run in runs]
+    ranges = " ".join(f"{key}={min(f[key] for f in figures):.3f}-{max(f[key] for f in figures):.3f}"
+                      for key in figures[0])
+    return f"over seeds {','.join(map(str, seeds))}: {ranges}"
+
+
 def summary(results: dict) -> dict:
     """The five figures the bars judge: vx error on each terrain (the four vx commands), falls and stand-up
     over everything, yaw error over the two yaw commands on both terrains."""

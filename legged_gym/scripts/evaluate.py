@@ -19,7 +19,12 @@ the 5 ms substep; default 0, as in training without latency); `--nominal` on the
 export's nominal robot (no added mass, friction 1, no pushes) instead of the
 randomized ones. The last line keeps its format under both. `--record` (checkpoints
 only) appends the five figures to the run's evaluations.csv, which plot_curves.py
-draws over iterations (`Eval/rough_vx_err`, ...).
+draws over iterations (`Eval/rough_vx_err`, ...). The protocol's seed is 1; the
+seed draws the rough terrain, where on it the robots start and the randomized
+robots, and moves rough ground's figure by a few hundredths of a m/s (see
+docs/deploy.md#evaluation-protocol). `--seeds 1,2,3` runs the protocol once per seed, prints
+each seed's last line, the range of each figure over them, and the table and
+last line averaged over them.
 """
 
 import sys
@@ -28,15 +33,16 @@ from pathlib import Path
 from legged_gym.evaluation import records
 from legged_gym.evaluation.conditions import NOMINAL, latency_overrides
 from legged_gym.evaluation.policies import EnvSettings, PolicySource, add_policy_args, load
-from legged_gym.evaluation.protocol import COMMANDS, protocol_overrides, report, run_protocol, summary
+from legged_gym.evaluation.protocol import (COMMANDS, mean_over_seeds, protocol_overrides, report, run_protocol,
+                                            seed_spread, summary)
 from legged_gym.utils.machine import cpu_model
 from legged_gym.utils.runs import LOG_ROOT, checkpoints
 from legged_gym.utils import cli
 from legged_gym.utils.errors import ConfigError
 
 
-def make(args, source: PolicySource, terrain: str, loaded: list):
-    settings = EnvSettings.from_args(args, num_envs=args.robots * len(COMMANDS))
+def make(args, source: PolicySource, terrain: str, loaded: list, seed: int):
+    settings = EnvSettings.from_args(args, num_envs=args.robots * len(COMMANDS), seed=seed)
     overrides = protocol_overrides(terrain) + latency_overrides(args.latency_ms) + (NOMINAL if args.nominal else [])
     env, policy, path = load(source, settings, overrides, "simulator" if args.true_velocity else "estimate")
     loaded.append(Path(path))
@@ -64,15 +70,21 @@ def main(argv=None) -> int:
     p.add_argument("--nominal", action="store_true", help="the export's nominal robot instead of randomized ones")
     p.add_argument("--record", action="store_true",
                    help="append the figures to the run's evaluations.csv (learning curves draw them: plot_curves.py)")
+    p.add_argument("--seeds", help="comma-separated seeds: the protocol once per seed, figures averaged over them")
     args = p.parse_args(argv)
-    if args.seed is None:
-        args.seed = 1
+    seeds = parse_seeds(p, args)
     try:
         source, loaded = PolicySource.from_args(args), []
         if args.record and source.export is not None:
             raise ConfigError("--record writes a row of a training run's evaluations: use --load_run/--checkpoint, "
                               "not --policy or --pretrained.")
-        results = run_protocol(lambda terrain: make(args, source, terrain, loaded), args.robots, args.seconds)
+        runs = []
+        for seed in seeds:
+            runs.append(run_protocol(lambda terrain: make(args, source, terrain, loaded, seed), args.robots,
+                                     args.seconds))
+            if len(seeds) > 1:
+                print(f"seed {seed}: {report(runs[-1]).splitlines()[-1]}", flush=True)
+        results = mean_over_seeds(runs)
         if args.record:
             print(f"Recorded in {record(args, loaded[0], results)}")
     except ConfigError as err:
@@ -82,8 +94,28 @@ def main(argv=None) -> int:
         print("actor on the simulator's velocity (a diagnosis, not the protocol)")
     if args.latency_ms or args.nominal:
         print(f"conditions: latency {args.latency_ms:g} ms, {'nominal robot' if args.nominal else 'randomized robots'}")
+    if len(seeds) > 1:
+        print(seed_spread(seeds, runs))
+        print(f"mean over {len(seeds)} seeds:")
     print(report(results))
     return 0
+
+
+def parse_seeds(p, args) -> list:
+    """The seeds to run: `--seeds`, else `--seed`, else the protocol's 1."""
+    if args.seeds is None:
+        return [1 if args.seed is None else args.seed]
+    if args.seed is not None:
+        p.error("give --seed or --seeds, not both")
+    try:
+        seeds = [int(s) for s in args.seeds.split(",")]
+    except ValueError:
+        p.error(f"--seeds takes whole numbers separated by commas (e.g. 1,2,3), got '{args.seeds}'")
+    if len(set(seeds)) != len(seeds):
+        p.error(f"--seeds repeats a seed: '{args.seeds}'")
+    if args.record and len(seeds) > 1:
+        p.error("--record writes one evaluation per row: give one seed")
+    return seeds
 
 
 if __name__ == "__main__":

@@ -110,6 +110,43 @@ def test_evaluate_under_latency_and_on_the_nominal_robot_keeps_its_last_line(cap
     assert "not a whole number of 5 ms physics substeps" in capsys.readouterr().err
 
 
+def test_evaluate_over_seeds_prints_each_seed_and_their_mean_last(capsys, monkeypatch):
+    seeds = []
+    run_protocol = evaluate.run_protocol
+
+    def recording(make, robots, seconds):
+        def make_and_note(terrain):
+            env, policy = make(terrain)
+            seeds.append(env.cfg.env.seed)
+            return env, policy
+        return run_protocol(make_and_note, robots, seconds)
+    monkeypatch.setattr(evaluate, "run_protocol", recording)
+    argv = ["--pretrained", "--robots", "1", "--seconds", "0.2", "--sim_threads", "1"]
+    assert evaluate.main([*argv, "--seeds", "1,2"]) == 0
+    assert seeds == [1, 1, 2, 2]  # each seed's env on both terrains
+    out = capsys.readouterr().out.strip().splitlines()
+    per_seed = [line for line in out if line.startswith("seed ")]
+    assert [line.split(":")[0] for line in per_seed] == ["seed 1", "seed 2"]
+    assert any(line.startswith("over seeds 1,2: flat_vx_err=") for line in out)
+
+    def rough(line):
+        return float(line.split("rough_vx_err=")[1].split()[0])
+    assert out[-1].startswith("eval: ")
+    assert rough(out[-1]) == pytest.approx(sum(map(rough, per_seed)) / 2, abs=1e-3)
+    assert evaluate.main([*argv, "--seed", "2"]) == 0  # one seed: the protocol's output, its last line that seed's
+    assert capsys.readouterr().out.strip().splitlines()[-1] == per_seed[1].removeprefix("seed 2: ")
+
+
+@pytest.mark.parametrize("argv, message", [(["--seeds", "1,x"], "whole numbers separated by commas"),
+                                           (["--seeds", "1,1"], "repeats a seed"),
+                                           (["--seeds", "1,2", "--seed", "3"], "not both"),
+                                           (["--seeds", "1,2", "--record"], "give one seed")])
+def test_evaluate_names_the_fix_for_a_wrong_seed_list(argv, message, capsys):
+    with pytest.raises(SystemExit) as stop:
+        evaluate.main(["--pretrained", *argv])
+    assert stop.value.code == 2 and message in capsys.readouterr().err
+
+
 def test_deploy_go2_pretrained_defaults_to_the_policy_trained_for_latency():
     from legged_gym.deploy.controller import Controller
     from legged_gym.scripts import deploy_go2
