@@ -161,13 +161,18 @@ def test_dds_ctrl_c_damps_for_a_second_then_exits_with_timing(dds):
 
 
 def test_dds_real_time_rehearsal_talks_over_dds(dds):
-    # real time on a loaded CPU may trip the safety layer (late ticks are latency; README, Deploy on a Go2): this
-    # checks the two processes talk at 200 Hz, not that the robot walks
+    # A slow or loaded CPU cannot keep 200 Hz (a 2-core Zen 1 EPYC: 161-168 Hz, compute 4.3-4.6 ms of the 5 ms) and
+    # late ticks are latency that may trip the safety layer (docs/deploy.md, Deploy on a Go2). This checks that
+    # deploy_go2 paces itself by the wall clock for the 2 s of torque and 1 s of damping, never faster than 200 Hz,
+    # and that what it sends arrives intact; not that it keeps 200 Hz, nor that the robot walks.
     run = rehearse(POLICY, [0.0, 0.0, 0.0], 2.0)
-    assert run.deploy_rc in (0, 3), run.deploy_out
-    assert "loop timing:" in run.deploy_out and "safety:" in run.deploy_out, run.deploy_out
+    assert run.deploy_rc in (0, 3) and "safety:" in run.deploy_out, run.deploy_out
+    timing = re.search(r"loop timing: (\d+) ticks at 200 Hz target; period mean ([\d.]+) ms", run.deploy_out)
+    ticks, period_ms = int(timing.group(1)), float(timing.group(2))
+    assert ticks <= 601 and abs(ticks * period_ms - 3000) <= 100, run.deploy_out
     received = int(re.search(r"lowcmd: (\d+) received", run.sim_out).group(1))
-    assert received >= 500 and "0 dropped for a bad CRC" in run.sim_out, run.sim_out  # 2 s of torque, 1 s of damping
+    # the stand-in queues 10 lowcmds (go2_dds_sim): one starved of CPU may miss a few
+    assert ticks - received <= ticks // 50 and "0 dropped for a bad CRC" in run.sim_out, run.sim_out
 
 
 # by the remote alone, in the stand-in's robot world: start, stand, walk (left stick 0.7: 1.0 m/s), turn (right
