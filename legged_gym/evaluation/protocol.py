@@ -89,10 +89,15 @@ def report(results: dict) -> str:
         for i, c in enumerate(COMMANDS):
             lines.append(f"{terrain:8}{str(tuple(float(x) for x in c)):>24}{r['err'][i]:>8.3f}{r['fall'][i]:>8.3f}"
                          f"{r['stand'][i]:>9.2f}{r['torque'][i]:>8.2f}{r['limit_ended'][i]:>11.3f}")
-    m = summary(results)
-    lines.append(f"eval: flat_vx_err={m['flat_vx_err']:.3f} rough_vx_err={m['rough_vx_err']:.3f} "
-                 f"fall_rate={m['fall_rate']:.3f} stand_up_s={m['stand_up_s']:.2f} yaw_err={m['yaw_err']:.3f}")
+    lines.append(eval_line(results))
     return "\n".join(lines)
+
+
+def eval_line(results: dict) -> str:
+    """The protocol's machine-readable last line: the five figures the bars judge."""
+    m = summary(results)
+    return (f"eval: flat_vx_err={m['flat_vx_err']:.3f} rough_vx_err={m['rough_vx_err']:.3f} "
+            f"fall_rate={m['fall_rate']:.3f} stand_up_s={m['stand_up_s']:.2f} yaw_err={m['yaw_err']:.3f}")
 
 
 def mean_over_seeds(runs: list) -> dict:
