@@ -13,19 +13,27 @@ figures cover the phase: mean |tau|, peak |tau| over the motor bound, peak
 joint limit.
 """
 
+import time
 from dataclasses import dataclass
+from pathlib import Path
 
 import mujoco
 import numpy as np
 import torch
 
+from legged_gym.evaluation.conditions import latency_overrides
 from legged_gym.evaluation.rollout import Falls, Observer, run_policy
+from legged_gym.evaluation.scenarios import SCENARIOS
 from legged_gym.robots.go2 import QDOT_LIMIT
+from legged_gym.utils.errors import ConfigError
+from legged_gym.utils.runs import LOG_ROOT, PRETRAINED_ROOT
 
 STANDING = ["terrain.mesh_type=plane", "init_state.standing_fraction=1.0", "init_state.joint_scale_range=[1,1]",
             "env.episode_length_s=1000"]
 LIMIT_HIT_RAD = 0.01  # a joint this close to (or beyond) its hard limit has hit it
 BLOWN_UP_MPS = 10.0  # [m/s] no Go2 base moves this fast by itself
+OWN_LATENCY = ("latency", "joint_dynamics")  # scenarios that set the latency themselves: run at 0 only
+REPORT = LOG_ROOT / "robustness" / "robustness.md"  # where --all writes unless --out names a file
 
 
 @dataclass
@@ -173,3 +181,77 @@ def summary_line(results: dict[str, list[ConditionResult]]) -> str:
     """`robustness: <scenario>=<success over all its robots> ...` in the order run."""
     return "robustness: " + " ".join(f"{name}={np.mean([r.success for r in rows]):.3f}"
                                      for name, rows in results.items())
+
+
+def selected(scenarios: str, trials: int) -> list[str]:
+    """The scenario names of a comma-separated list, checked; ConfigError on an unknown one or no trials."""
+    names = [n.strip() for n in scenarios.split(",") if n.strip()]
+    unknown = [n for n in names if n not in SCENARIOS]
+    if unknown or not names:
+        raise ConfigError(f"Unknown scenario(s) {', '.join(unknown) or '(none given)'}; choose from {', '.join(SCENARIOS)}.")
+    if trials < 1:
+        raise ConfigError(f"--trials must be at least 1, got {trials}.")
+    return names
+
+
+def latencies(latency_ms) -> list[float]:
+    """The milliseconds of a comma-separated list, each a whole number of substeps (ConfigError otherwise)."""
+    try:
+        values = [float(v) for v in str(latency_ms).split(",") if v.strip()]
+    except ValueError:
+        raise ConfigError(f"--latency_ms takes comma-separated milliseconds, e.g. 0,15; got '{latency_ms}'.") from None
+    for ms in values:
+        latency_overrides(ms)  # a clear error for one that is not a whole number of substeps
+    return values or [0.0]
+
+
+def run_policy(source, settings, names: list[str], latency_ms: list[float], trials: int, seed: int,
+               log=print) -> tuple[dict, str]:
+    """Every scenario's results at every latency (keyed "<scenario>", or "<scenario>@15ms" for a latency other
+    than 0) for one policy, and the solver settings they ran at. `settings(num_envs)` gives the EnvSettings."""
+    from legged_gym.evaluation.policies import load
+    from legged_gym.evaluation.report import latency_key
+    runs = [(name, ms) for ms in latency_ms for name in names if ms == 0 or name not in OWN_LATENCY]
+    results, solver = {}, ""
+    for i, (name, ms) in enumerate(runs, 1):
+        def make(num_envs, overrides, late=latency_overrides(ms)):  # a scenario's own latency comes after, and wins
+            nonlocal solver
+            env, policy = load(source, settings(num_envs), [*late, *overrides])[:2]
+            solver = solver_settings(env)
+            return env, policy
+        start, key = time.perf_counter(), latency_key(name, ms)
+        results[key] = run_scenario(SCENARIOS[name](), make, trials, seed)
+        rate = sum(r.success for r in results[key]) / len(results[key])
+        log(f"[{i}/{len(runs)}] {key}: success {rate:.3f} ({time.perf_counter() - start:.0f} s)")
+    return results, solver
+
+
+def run_all(settings, names: list[str], latency_ms: list[float], trials: int, seed: int, out: Path,
+            command: str, log=print) -> Path:
+    """The suite on every shipped policy (resources/policies/*/deploy.json): the report at `out`, its figures
+    beside it."""
+    from legged_gym.deploy.spec import load_spec
+    from legged_gym.evaluation import figures
+    from legged_gym.evaluation.policies import PolicySource
+    from legged_gym.evaluation.report import write_report
+    start = time.perf_counter()
+    shipped = sorted(p for p in PRETRAINED_ROOT.glob("*") if (p / "deploy.json").is_file())
+    if not shipped:
+        raise ConfigError(f"No shipped policy in {PRETRAINED_ROOT}; run one with --policy or --load_run.")
+    per_policy, solver = {}, ""
+    for folder in shipped:
+        log(f"== {folder.name}")
+        per_policy[folder.name], solver = run_policy(PolicySource(folder.name, folder), settings, names, latency_ms,
+                                                     trials, seed, log)
+        log(summary_line(per_policy[folder.name]))
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    trained_ms = {f.name: load_spec(f)["control"]["latency"]["trained_ms"] for f in shipped}
+    write_report(out, per_policy, solver, command, time.perf_counter() - start, trained_ms)
+    joint_names = load_spec(shipped[-1])["joint_names"]
+    ran = set(next(iter(per_policy.values())))
+    if "single_leg_failure" in ran:
+        figures.single_leg_failure(per_policy, out.with_name("robustness_single_leg_failure.png"), joint_names)
+    if "side_push" in ran:
+        figures.push_success(per_policy, out.with_name("robustness_side_push.png"))
+    return out

@@ -1,6 +1,6 @@
 """The paper's ablation study: SATA against SATA without the biomechanical model and without growth.
 
-    python legged_gym/scripts/ablation.py                  # the shipped policies -> docs/ablation/report.md
+    python legged_gym/scripts/ablation.py                  # the shipped policies -> logs/ablation/report.md
     python legged_gym/scripts/ablation.py --policy go2_sata=logs/go2_sata/<run>/exported \
         --run go2_sata=logs/go2_sata/<run> ...             # any exports and runs, one label each
 
@@ -20,7 +20,6 @@ import sys
 import time
 from pathlib import Path
 
-from legged_gym import LEGGED_GYM_ROOT_DIR
 from legged_gym.evaluation import ablation, figures
 from legged_gym.evaluation.curves import has_events, plot, read_scalars
 from legged_gym.evaluation.policies import EnvSettings, PolicySource, load_exported
@@ -30,13 +29,13 @@ from legged_gym.evaluation.ablation_report import CURVE_PANELS, walk_tables, wri
 from legged_gym.evaluation.scenarios import PAPER_SCENARIOS, SCENARIOS
 from legged_gym.utils import cli
 from legged_gym.utils.errors import ConfigError
-from legged_gym.utils.runs import PRETRAINED_ROOT
+from legged_gym.utils.runs import LOG_ROOT, PRETRAINED_ROOT
 
 # label -> shipped export: the three runs of the ablation's budget (1,000 iterations, seed 1), and the shipped
 # go2_sata trained 2,100 iterations, for reference
 DEFAULT_POLICIES = {"go2_sata_1000": "go2_sata_1000", "go2_sata_no_biomech": "go2_sata_no_biomech",
                     "go2_sata_no_growth": "go2_sata_no_growth", "go2_sata_2100": "go2_sata"}
-REPORT = Path(LEGGED_GYM_ROOT_DIR) / "docs" / "ablation" / "report.md"
+REPORT = LOG_ROOT / "ablation" / "report.md"  # unless --out names a file
 
 
 
@@ -50,7 +49,7 @@ def parse_args(argv=None):
     p.add_argument("--seconds", type=float, default=10.0, help="seconds of walking per speed")
     p.add_argument("--protocol_robots", type=int, default=64, help="robots per command in the protocol (0: skip it)")
     p.add_argument("--trials", type=int, default=32, help="robots per robustness condition (0: skip the suite)")
-    p.add_argument("--report", default=str(REPORT), help="where the report goes (figures beside it)")
+    p.add_argument("--out", default=str(REPORT), help="where the report goes, figures beside it (default: %(default)s)")
     p.set_defaults(seed=1)
     return p.parse_args(argv)
 
@@ -110,7 +109,7 @@ def main(argv=None) -> int:
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
-    out = Path(args.report)
+    out = Path(args.out)
     out.parent.mkdir(parents=True, exist_ok=True)
     curves = {label: read_scalars(folders, [t for t, _ in CURVE_PANELS]) for label, folders in run_folders.items()}
     if curves:

@@ -14,6 +14,7 @@ from typing import Any, Iterable
 
 import yaml
 
+from legged_gym import LEGGED_GYM_ROOT_DIR
 from legged_gym.utils.errors import ConfigError
 
 
@@ -120,9 +121,23 @@ def from_dict(cfg, data: dict) -> None:
         set_field(cfg, key, value)
 
 
+ROOT_TOKEN = "{LEGGED_GYM_ROOT_DIR}"  # a path inside the checkout, in YAML: so that a run's configs load in any clone
+
+
+def _rooted(value, old: str, new: str):
+    """`value` with each string that starts with `old` starting with `new` instead, through dicts and lists."""
+    if isinstance(value, dict):
+        return {k: _rooted(v, old, new) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_rooted(v, old, new) for v in value]
+    if isinstance(value, str) and value.startswith(old):
+        return new + value[len(old):]
+    return value
+
+
 def dump_yaml(cfg, path) -> None:
     with open(path, "w") as f:
-        yaml.safe_dump(to_dict(cfg), f, sort_keys=False)
+        yaml.safe_dump(_rooted(to_dict(cfg), LEGGED_GYM_ROOT_DIR, ROOT_TOKEN), f, sort_keys=False)
 
 
 def load_yaml(cfg, path) -> None:
@@ -131,4 +146,4 @@ def load_yaml(cfg, path) -> None:
             data = yaml.safe_load(f)
     except (OSError, yaml.YAMLError) as err:
         raise ConfigError(f"Cannot read config '{path}': {err}. Delete or fix the file.") from None
-    from_dict(cfg, data or {})
+    from_dict(cfg, _rooted(data or {}, ROOT_TOKEN, LEGGED_GYM_ROOT_DIR))

@@ -158,8 +158,9 @@ def test_the_tunnel_ceiling_is_0_30_m_above_the_floor_and_keeps_its_low_friction
 
 
 def test_robustness_cli_runs_a_scenario_on_the_shipped_policy_and_names_its_solver(capsys, monkeypatch):
+    from legged_gym.evaluation import robustness as suite
     from legged_gym.scripts import robustness
-    monkeypatch.setattr(robustness, "SCENARIOS", {name: quick(cls) for name, cls in SCENARIOS.items()})
+    monkeypatch.setattr(suite, "SCENARIOS", {name: quick(cls) for name, cls in SCENARIOS.items()})
     argv = ["--task", "go2_sata", "--pretrained", "--scenarios", "leg_sweep", "--trials", "1", "--sim_threads", "1",
             "--set", "sim.solver_iterations=6"]
     assert robustness.main(argv) == 0
@@ -170,11 +171,12 @@ def test_robustness_cli_runs_a_scenario_on_the_shipped_policy_and_names_its_solv
 
 
 def test_all_writes_the_report_and_its_figures(tmp_path, monkeypatch):
+    from legged_gym.evaluation import robustness as suite
     from legged_gym.scripts import robustness
     report = tmp_path / "robustness.md"
     argv = ["--all", "--scenarios", "single_leg_failure,side_push", "--trials", "1", "--sim_threads", "1",
-            "--report", str(report)]
-    monkeypatch.setattr(robustness, "SCENARIOS", {name: quick(cls) for name, cls in SCENARIOS.items()})
+            "--out", str(report)]
+    monkeypatch.setattr(suite, "SCENARIOS", {name: quick(cls) for name, cls in SCENARIOS.items()})
     assert robustness.main(argv) == 0
     text = report.read_text()
     assert "| go2_sata |" in text and "| go2_sata_turning |" in text and "solver: NEWTON" in text
@@ -197,6 +199,7 @@ def test_latency_delays_every_robot_alike_on_the_nominal_robot_and_scores_the_la
 
 
 def test_all_writes_a_latency_table_with_a_column_per_policy(tmp_path, monkeypatch):
+    from legged_gym.evaluation import robustness as suite
     from legged_gym.scripts import robustness
 
     def latency():
@@ -209,10 +212,10 @@ def test_all_writes_a_latency_table_with_a_column_per_policy(tmp_path, monkeypat
         (shipped / name / "deploy.json").symlink_to(pretrained_policy_dir(name) / "deploy.json")
         for f in ("policy.pt", "scene.xml"):
             (shipped / name / f).symlink_to(pretrained_policy_dir(name) / f)
-    monkeypatch.setattr(robustness, "PRETRAINED_ROOT", shipped)
-    monkeypatch.setattr(robustness, "SCENARIOS", {"latency": latency})
+    monkeypatch.setattr(suite, "PRETRAINED_ROOT", shipped)
+    monkeypatch.setattr(suite, "SCENARIOS", {"latency": latency})
     assert robustness.main(["--all", "--scenarios", "latency", "--trials", "1", "--sim_threads", "1",
-                            "--report", str(report)]) == 0
+                            "--out", str(report)]) == 0
     text = report.read_text()
     assert "### Latency: peak \\|tau\\| / motor bound" in text and "| 20 ms vx=1.0 |" in text
     assert "go2_sata (trained 0-0 ms)" in text and "go2_position (trained 0-0 ms)" in text
@@ -256,16 +259,18 @@ def test_joint_dynamics_gives_each_condition_its_joint_model_and_latency():
 
 
 def test_robustness_latency_ms_makes_every_scenario_late_but_the_latency_ones_keep_theirs(monkeypatch, capsys):
+    from legged_gym.evaluation import robustness as suite
     from legged_gym.scripts import robustness
+    from legged_gym.evaluation import policies
     seen = []
-    real_load = robustness.load
+    real_load = policies.load
 
     def spy(source, settings, overrides):
         env, policy, path = real_load(source, settings, overrides)
         seen.append(env.actuator.delay.delay.unique().tolist())
         return env, policy, path
-    monkeypatch.setattr(robustness, "load", spy)
-    monkeypatch.setattr(robustness, "SCENARIOS", {name: quick(cls) for name, cls in SCENARIOS.items()})
+    monkeypatch.setattr(policies, "load", spy)
+    monkeypatch.setattr(suite, "SCENARIOS", {name: quick(cls) for name, cls in SCENARIOS.items()})
     argv = ["--task", "go2_sata", "--pretrained", "--scenarios", "payload,latency", "--trials", "1",
             "--sim_threads", "1", "--latency_ms", "0,15"]
     assert robustness.main(argv) == 0
@@ -276,11 +281,12 @@ def test_robustness_latency_ms_makes_every_scenario_late_but_the_latency_ones_ke
 
 
 def test_all_at_two_latencies_writes_table_iv_side_by_side(tmp_path, monkeypatch):
+    from legged_gym.evaluation import robustness as suite
     from legged_gym.scripts import robustness
     report = tmp_path / "robustness.md"
-    monkeypatch.setattr(robustness, "SCENARIOS", {name: quick(cls) for name, cls in SCENARIOS.items()})
+    monkeypatch.setattr(suite, "SCENARIOS", {name: quick(cls) for name, cls in SCENARIOS.items()})
     argv = ["--all", "--scenarios", "side_push,tunnel", "--trials", "1", "--sim_threads", "1", "--latency_ms",
-            "0,15", "--report", str(report)]
+            "0,15", "--out", str(report)]
     assert robustness.main(argv) == 0
     text = report.read_text()
     assert "| policy | side_push@0ms | side_push@15ms | tunnel@0ms | tunnel@15ms |" in text

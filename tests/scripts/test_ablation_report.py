@@ -10,7 +10,7 @@ def test_the_report_has_each_policy_and_run(log_root, tmp_path, capsys):
     report = tmp_path / "report.md"
     argv = ["--policy", f"a={PRETRAINED_ROOT / 'go2_sata'}", "--policy", f"b={PRETRAINED_ROOT / 'go2_sata_no_biomech'}",
             "--run", f"a={run}", "--robots", "1", "--seconds", "1.5", "--protocol_robots", "0", "--trials", "0",
-            "--sim_threads", "1", "--report", str(report)]
+            "--sim_threads", "1", "--out", str(report)]
     assert ablation.main(argv) == 0
     text = report.read_text()
     for label in ("a", "b"):

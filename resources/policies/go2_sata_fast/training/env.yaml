@@ -21,7 +21,7 @@ terrain:
   spawn_spread: 0.8
   friction: 1.0
 asset:
-  file: /work/main/resources/robots/go2/go2.xml
+  file: "{LEGGED_GYM_ROOT_DIR}/resources/robots/go2/go2.xml"
   base_body: base
   hip_range:
   - -1.0472
