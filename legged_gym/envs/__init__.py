@@ -36,7 +36,7 @@ class Go2SataNoGrowthCfg(Go2SataCfg):
 class Go2SataTurningCfg(Go2SataCfg):
     """Not the paper: tracking-yaw weight 25 (paper: 5) and pure turns in the command mix (linear
     commands under 0.25 m/s zeroed), so that the robot learns to turn in place. The paper's reward pays
-    turning at 1 rad/s no more than standing still (docs/training_log.md, session 7)."""
+    turning at 1 rad/s no more than standing still (docs/reproducing_sata.md)."""
     rewards: RewardsCfg = field(default_factory=lambda: RewardsCfg(scales=RewardScalesCfg(tracking_yaw=25.0)))
     commands: CommandsCfg = field(default_factory=lambda: CommandsCfg(min_lin_vel_norm=0.25))
 
@@ -64,7 +64,7 @@ class Go2SataFastTurningCfg(Go2SataTurningCfg):
 class Go2SataLatencyCfg(Go2SataFastTurningCfg):
     """go2_sata_fast_turning trained for a real Go2 with the whole torque on the wire: each episode's torques
     reach the motors 0 to 25 ms (0-5 substeps) after the state they were computed from. A policy trained with
-    none falls at 15 ms (issue 28); 25, not 20, so that 20 ms lies inside the trained range, not at its edge."""
+    none falls at 15 ms (docs/evaluation.md); 25, not 20, so that 20 ms lies inside the trained range, not at its edge."""
     latency: LatencyCfg = field(default_factory=lambda: LatencyCfg(substeps=(0, 5)))
 
 
@@ -78,7 +78,7 @@ ROBOT_JOINTS_STEPS = ROBOT_STAGE_STEPS + ROBOT_RAMP_STEPS
 
 @dataclass
 class Go2SataRobotCfg(Go2SataLatencyCfg):
-    """The policy for a real Go2, the whole recipe from random weights (issue 37): go2_sata_fast's growth; the
+    """The policy for a real Go2, the whole recipe from random weights: go2_sata_fast's growth; the
     paper's reward and commands until iteration 600, then go2_sata_turning's (`turning`: linear commands under
     0.25 m/s pure turns, tracking-yaw weight 25 on every command, tracking x and y twice the paper's, and the
     yaw-rate draw of walking commands scaled under 1 m/s^2 / |v|, so that no command asks for a faster turn than
@@ -86,10 +86,10 @@ class Go2SataRobotCfg(Go2SataLatencyCfg):
     `schedules/stages.py`); 0-25 ms of actuation
     latency, ramped in over iterations 600-900; the Hill stage on the motor drivers (`actuator.hill_on_motor`:
     the torque request and its damping gain are late, the damping meets the joint velocity of the moment,
-    docs/latency.md); from iteration 600 the Go2's
+    docs/deploy_json.md); from iteration 600 the Go2's
     mechanical joint stops, SATA's ranges kept as the trained range by the soft-limit penalty alone, at four times
     the paper's weight (no episode ends on a joint past them, as on the robot: with an end 0.15 rad past them
-    half the episodes of the session-36 run ended there, and the run without it had the better rough ground
+    half the episodes of a run with it ended there, and the run without it had the better rough ground
     and latency row, docs/training.md), and randomized joints (damping, log-uniform, friction
     loss, armature, motor strength), ramped in over iterations 900-1200, after the latency (ramped in with it,
     600-900, the run fell short at 20-25 ms; from the first iteration the robot side kept four runs lying down:

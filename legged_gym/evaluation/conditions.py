@@ -3,7 +3,7 @@
 from legged_gym.envs.base.legged_robot_config import SimCfg
 from legged_gym.utils.errors import ConfigError
 
-# full capacity, nothing random but the robot itself, and the command applied at once (issue 28's latency
+# full capacity, nothing random but the robot itself, and the command applied at once (a latency
 # is an explicit condition, `latency_overrides`, never a training ramp)
 DEPLOYMENT = ["growth.fixed_G=1.0", "domain_rand.push_robots=false", "domain_rand.action_loss_prob=0",
               "domain_rand.obs_loss_prob=0", "noise.add_noise=false", "latency.substeps=[0,0]",

@@ -74,7 +74,8 @@ def from_command_line(args, **settings) -> tuple[PolicySource, EnvSettings]:
 def add_policy_args(p) -> None:
     p.add_argument("--policy", help="an exported policy folder (with deploy.json) instead of a checkpoint")
     p.add_argument("--pretrained", action="store_true",
-                   help="the policy shipped with the package, resources/policies/<task>/")
+                   help="the policy shipped for --task in resources/policies/<task>/ (with the default --task: go2_sata, "
+                        "the paper's; deploy_go2.py's --pretrained alone is go2_sata_robot)")
 
 
 def load(source: PolicySource, settings: EnvSettings = EnvSettings(), extra_overrides=(),

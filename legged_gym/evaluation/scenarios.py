@@ -237,7 +237,7 @@ class OodSpeed(Scenario):
 @dataclass
 class SoftTerrain(Scenario):
     """A compliant floor: the contacts' time constant raised so that a standing robot sinks about 4 cm
-    (calibration in docs/robustness.md); 0.8 m/s for 3 m. Key figure: the feet's mean sink while in
+    (calibration in docs/results/robustness.md); 0.8 m/s for 3 m. Key figure: the feet's mean sink while in
     contact; success: no fall and 3 m covered."""
     name = "soft_terrain"
     solref: tuple[float, float] = (0.1, 1.0)

@@ -11,7 +11,7 @@ the robot side from the first iteration four from-scratch runs lay on the ground
 
 The turning stage is go2_sata_robot's: the hand-made recipe trained go2_sata_fast (the paper's reward and
 commands) to iteration 600 and only then go2_sata_fast_turning's yaw weight and pure turns; the turning
-reward from the first iteration delays standing up (docs/training_log.md, session 10: standing fraction 0.004
+reward from the first iteration delays standing up (docs/training.md: standing fraction 0.004
 at iteration 300 against 0.04), and a from-scratch go2_sata_robot run with it had 0.5 % standing at iteration
 470 (G 0.73). The step counts from the run's first policy step (24 per iteration) and checkpoints keep it.
 """
@@ -30,7 +30,7 @@ class TurningStageCfg:
     walking_tracking_yaw: float = 25.0
     # the tracking-x and -y weights from then on (the paper's 10 and 5 until then): against yaw weight 25 walking
     # at 1.5 m/s earned what standing still does, and a from-scratch go2_sata_robot stopped walking there by
-    # iteration 900; at twice the paper's its run of session 36 never did (docs/training.md)
+    # iteration 900; at twice the paper's a run of it never did (docs/training.md)
     tracking_x: float = 20.0
     tracking_y: float = 10.0
     # the soft-limit penalty's weight from then on (the paper's -5 until then): with the Go2's stops and no

@@ -33,7 +33,8 @@ def main(argv=None) -> int:
     source = p.add_mutually_exclusive_group(required=True)
     source.add_argument("--policy", help="an exported policy folder (with deploy.json)")
     source.add_argument("--pretrained", metavar="TASK", nargs="?", const="go2_sata",
-                        help="the policy shipped for TASK (default go2_sata) in resources/policies/")
+                        help="the policy shipped for TASK in resources/policies/ (default go2_sata, the paper's, as in "
+                             "play.py and evaluate.py; deploy_go2.py's default is go2_sata_robot)")
     p.add_argument("--command", type=parse_command, default=[1.0, 0.0, 0.0], help="vx,vy,yaw (default 1,0,0)")
     p.add_argument("--seconds", type=float, default=10.0)
     p.add_argument("--latency_substeps", type=int, default=0,

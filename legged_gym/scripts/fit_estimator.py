@@ -6,7 +6,7 @@
 While training, the estimator regresses the simulator's velocity on rollouts in
 which the actor sees that velocity, at G < 1. Deployed, the actor acts on the
 estimate at G = 1: another state distribution, on which the training-time
-estimate is biased (docs/training_log.md, session 5). This script rolls the
+estimate is biased (docs/training.md). This script rolls the
 policy out as it is deployed (play.py's conditions, the task's command
 sampling), regresses the estimator on the simulator's velocity over those
 rollouts (the paper's supervised regression, separate from PPO), and repeats on

@@ -1,6 +1,6 @@
 """Learning curves of training runs as one PNG: mean reward, tracking reward, G(t), base height, standing.
 
-    python legged_gym/scripts/plot_curves.py logs/go2_sata/<run> [<resumed run> ...] --out docs/training_curves.png
+    python legged_gym/scripts/plot_curves.py logs/go2_sata/<run> [<resumed run> ...] --out curves.png
     python legged_gym/scripts/plot_curves.py sata=logs/go2_sata/<run> no_growth=logs/go2_sata_no_growth/<a>,<b> --out cmp.png
 
 Reads the runs' TensorBoard events; the x axis is the PPO iteration. A run

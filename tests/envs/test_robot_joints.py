@@ -1,7 +1,7 @@
 """go2_sata_robot's joints: the Go2's mechanical stops with SATA's ranges as the trained range, the joint model
 randomized per robot through per-world model fields and ramped in from its stage, the termination margin that
-grows with G and the termination's own stage (go2_sata_robot has no joint-limit termination since session 39;
-the runs of its recipe before then had one, and `resources/runs/` keeps one of them)."""
+grows with G and the termination's own stage (go2_sata_robot has no joint-limit termination; the option stays,
+and the tests keep it working)."""
 
 import numpy as np
 import pytest
@@ -17,7 +17,7 @@ FRONT_THIGH = 1  # FL_thigh_joint in motor order
 # go2_sata_robot's last stage: its joints randomized and the Go2's stops from the first step
 LAST_STAGE = ["domain_rand.joint_dynamics.ramp_start_steps=0", "domain_rand.joint_dynamics.ramp_steps=0",
               "asset.mechanical_stops_from_steps=0"]
-# the joint-limit termination of the recipe's runs before session 39: 0.15 rad / G^2 past the range
+# a joint-limit termination as the option sets it: 0.15 rad / G^2 past the range
 TERMINATION = ["asset.termination_margin=0.15", "asset.termination_margin_grows=true"]
 
 

@@ -6,7 +6,7 @@ v is the simulator's velocity here; at deployment an estimator supplies it from
 the `estimator_history` group (11 frames of [q, qdot, acc, w, g]).
 Rewards (Tables I and II) in the paper's growth-adjusted form; `rewards.form =
 "release"` switches tracking-x and the base-height posture part to the forms of
-the authors' release (see docs/rewards.md).
+the authors' release (see docs/reproducing_sata.md).
 """
 
 import torch
