@@ -21,6 +21,7 @@ layer and controller run deterministically on a CPU too loaded to keep 200 Hz
 import threading
 import time
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Optional
 
 import numpy as np
@@ -31,6 +32,7 @@ from legged_gym.deploy.remote import KEY_MAP, RemoteReading, StickCommand, decod
 from legged_gym.deploy.run_log import RunLogWriter
 from legged_gym.deploy.safety import LoopTiming, SafetyLayer
 from legged_gym.deploy.unitree import Go2Link, Reading, state_from_lowstate
+from legged_gym.utils.runs import LOG_ROOT
 
 STAND_UP_S = 2.0
 STAND_KP, STAND_KD = 60.0, 5.0  # [N m/rad], [N m s/rad]
@@ -40,6 +42,8 @@ DAMPING_BEFORE_EXIT_S = 1.0  # at the end of a run, damping mode for this long b
 # a lockstep tick waits this long for the stand-in's next lowstate; then that lowstate is stale (the stand-in
 # republishes one whose lowcmd is late every 50 ms)
 LOCKSTEP_WAIT_S = 0.5
+SCRIPTED_SECONDS = 60.0  # a scripted run's length when --seconds is not given
+RUN_LOG_DIR = LOG_ROOT / "runs"
 
 
 @dataclass
@@ -227,3 +231,27 @@ def run(controller: Controller, link: Go2Link, safety: SafetyLayer, source: Comm
         loop.result.timing.record(now, time.monotonic())
     loop.result.reason, loop.result.at = safety.tripped, safety.tripped_at
     return loop.result
+
+
+def exit_status(result: LoopResult) -> int:
+    """deploy_go2's: 3 when a trigger other than Ctrl-C or the remote engaged damping mode, else 0."""
+    return 3 if result.reason not in (None, "Ctrl-C") and not result.reason.startswith("remote") else 0
+
+
+def closing_report(result: LoopResult, link: Go2Link, log: RunLogWriter) -> str:
+    """What deploy_go2 prints at the end: the loop's report, the lowstate's delivery, the run log."""
+    return "\n".join([result.report(), f"lowstate: {link.received} received, longest gap {link.max_gap_s * 1e3:.1f} ms",
+                      f"run log: {log.path} ({log.ticks} ticks)"])
+
+
+def describe(controller: Controller, command, dry_run: bool) -> str:
+    """The run's first line after the policy's name: the command's source, the latency it was trained for."""
+    lo, hi = controller.trained_latency_ms
+    hill = "; Hill stage on the motors (kd)" if controller.spec["actuator"].get("hill_on_motor") else ""
+    keys = ", ".join(f"{'+'.join(combo)} {action}" for action, combo in KEY_MAP.items())
+    steer = f"command {command}" if command is not None else f"steered by the remote ({keys})"
+    return f"{steer}{', dry run' if dry_run else ''}; trained for {lo:g}-{hi:g} ms of actuation latency{hill}"
+
+
+def default_log_path(task: str) -> Path:
+    return RUN_LOG_DIR / f"{time.strftime('%Y-%m-%d_%H-%M-%S')}_{task}.mcap"

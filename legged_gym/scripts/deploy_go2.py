@@ -40,23 +40,19 @@ import argparse
 import signal
 import sys
 import threading
-import time
 from pathlib import Path
 
 import torch
 
 from legged_gym.deploy.controller import Controller
-from legged_gym.deploy.remote import KEY_MAP
-from legged_gym.deploy.robot_loop import REALTIME_SWITCH_S, CommandSource, run
+from legged_gym.deploy.robot_loop import (REALTIME_SWITCH_S, RUN_LOG_DIR, SCRIPTED_SECONDS, CommandSource,
+                                          closing_report, default_log_path, describe, exit_status, run)
 from legged_gym.deploy.run_log import RunLogWriter, run_metadata
 from legged_gym.deploy.safety import SafetyCfg, SafetyLayer
 from legged_gym.deploy.unitree import Go2Link, import_sdk, release_sport_mode
 from legged_gym.utils.cli import parse_command
 from legged_gym.utils.errors import ConfigError
-from legged_gym.utils.runs import LOG_ROOT, ROBOT_POLICY, pretrained_policy_dir
-
-SCRIPTED_SECONDS = 60.0
-RUN_LOG_DIR = LOG_ROOT / "runs"
+from legged_gym.utils.runs import ROBOT_POLICY, pretrained_policy_dir
 
 
 def parse_args(argv=None):
@@ -118,7 +114,7 @@ def main(argv=None) -> int:
         log_path = args.log or default_log_path(controller.spec["task"])
         log = RunLogWriter(log_path, run_metadata(export_dir, controller.spec, sys.argv))
         print(f"{export_dir}: {controller.spec['task']} at {1 / controller.sim_dt:.0f} Hz on {args.net}, "
-              f"{describe(args, controller)}", flush=True)
+              f"{describe(controller, args.command, args.dry_run)}", flush=True)
         result = run(controller, link, safety, source, seconds, stop, args.lockstep, log)
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
@@ -126,24 +122,8 @@ def main(argv=None) -> int:
     finally:
         if log is not None:
             log.close()
-    print(result.report(), flush=True)
-    print(f"lowstate: {link.received} received, longest gap {link.max_gap_s * 1e3:.1f} ms", flush=True)
-    print(f"run log: {log.path} ({log.ticks} ticks)", flush=True)
-    return 3 if result.reason not in (None, "Ctrl-C") and not result.reason.startswith("remote") else 0
-
-
-def describe(args, controller: Controller) -> str:
-    """The run's first line after the policy's name: the command's source, the latency it was trained for."""
-    lo, hi = controller.trained_latency_ms
-    hill = "; Hill stage on the motors (kd)" if controller.spec["actuator"].get("hill_on_motor") else ""
-    keys = ", ".join(f"{'+'.join(combo)} {action}" for action, combo in KEY_MAP.items())
-    steer = f"command {args.command}" if args.command is not None else f"steered by the remote ({keys})"
-    return (f"{steer}{', dry run' if args.dry_run else ''}; trained for {lo:g}-{hi:g} ms of actuation "
-            f"latency{hill}")
-
-
-def default_log_path(task: str) -> Path:
-    return RUN_LOG_DIR / f"{time.strftime('%Y-%m-%d_%H-%M-%S')}_{task}.mcap"
+    print(closing_report(result, link, log), flush=True)
+    return exit_status(result)
 
 
 if __name__ == "__main__":
