@@ -205,7 +205,7 @@ def latencies(latency_ms) -> list[float]:
     return values or [0.0]
 
 
-def run_policy(source, settings, names: list[str], latency_ms: list[float], trials: int, seed: int,
+def run_suite(source, settings, names: list[str], latency_ms: list[float], trials: int, seed: int,
                log=print) -> tuple[dict, str]:
     """Every scenario's results at every latency (keyed "<scenario>", or "<scenario>@15ms" for a latency other
     than 0) for one policy, and the solver settings they ran at. `settings(num_envs)` gives the EnvSettings."""
@@ -241,8 +241,8 @@ def run_all(settings, names: list[str], latency_ms: list[float], trials: int, se
     per_policy, solver = {}, ""
     for folder in shipped:
         log(f"== {folder.name}")
-        per_policy[folder.name], solver = run_policy(PolicySource(folder.name, folder), settings, names, latency_ms,
-                                                     trials, seed, log)
+        per_policy[folder.name], solver = run_suite(PolicySource(folder.name, folder), settings, names, latency_ms,
+                                                    trials, seed, log)
         log(summary_line(per_policy[folder.name]))
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)

@@ -20,7 +20,7 @@ import sys
 from functools import partial
 
 from legged_gym.evaluation.policies import EnvSettings, PolicySource, add_policy_args
-from legged_gym.evaluation.robustness import REPORT, latencies, run_all, run_policy, selected, summary_line, table
+from legged_gym.evaluation.robustness import REPORT, latencies, run_all, run_suite, selected, summary_line, table
 from legged_gym.evaluation.scenarios import SCENARIOS
 from legged_gym.utils import cli
 from legged_gym.utils.errors import ConfigError
@@ -55,8 +55,8 @@ def main(argv=None) -> int:
             out = run_all(settings, names, latency_ms, args.trials, args.seed, args.out, command, log)
             print(f"Report: {out} (figures beside it)")
             return 0
-        results, solver = run_policy(PolicySource.from_args(args), settings, names, latency_ms, args.trials,
-                                     args.seed, log)
+        results, solver = run_suite(PolicySource.from_args(args), settings, names, latency_ms, args.trials,
+                                    args.seed, log)
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
