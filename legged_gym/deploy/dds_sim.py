@@ -2,7 +2,9 @@
 loopback interface only, the way Unitree's MuJoCo bridge stands in for the robot.
 
 Its world (`sim2sim.load_world`) is by default the robot as it is built: the mechanical joint ranges, Unitree's
-joint damping and friction loss, Unitree's feet; "training" is the export's own scene, the world the policy was
+joint damping and friction loss, Unitree's feet, and the motors' torque-speed envelope (Unitree's URDF:
+`go2.MOTOR_TORQUE` at standstill, falling linearly to 0 at `go2.MOTOR_SPEED` for a torque that drives the joint,
+the full torque for one that brakes it); "training" is the export's own scene, the world the policy was
 trained in (deploy_mujoco's; the lockstep rehearsal's tests compare the two runs step for step there).
 
 Physics runs at the scene's timestep, from the robot lying flat
@@ -18,7 +20,10 @@ FR, FL, RR, RL) and the wireless remote's 40 bytes: a scripted remote
 (`remote_script`, remote.py's format, on the clock that `fault_at` uses) or the
 keyboard (`keyboard`, a `remote.Keyboard`); a physics step applies a `lowcmd` per motor,
 tau + kp (q_cmd - q) + kd (dq_cmd - dq), clipped to the motor's range; a
-`lowcmd` with a wrong CRC is dropped, as the robot drops it.
+`lowcmd` with a wrong CRC is dropped, as the robot drops it. `latency_ms`: each
+lowcmd is applied that long after it arrived (in lockstep, that many physics
+steps, rounded up), its kp and kd terms on q and dq of the moment it is applied,
+as a motor driver computes them.
 
 Real time, as the robot: a thread publishes lowstate at 500 Hz, and every 5 ms
 of the wall clock a physics step applies the newest lowcmd. Lockstep (`lockstep`,
@@ -35,6 +40,7 @@ Faults, to exercise deploy_go2's safety layer, `fault_at` seconds after the firs
 
 import threading
 import time
+from collections import deque
 from pathlib import Path
 from typing import Optional
 
@@ -59,15 +65,87 @@ COMMANDED_S = 0.02
 REPUBLISH_S = 0.05
 
 
+SETTLED_S = (4.0, 9.0)  # [s] after the first lowcmd: the stand-up from lying and the run-up are over
+# simulated times are sums of steps: a lowcmd due at exactly this step must not wait one more for rounding
+DUE_TOLERANCE_S = 1e-9
+
+
 def is_damping(cmd) -> bool:
     """Damping mode on every motor: kd > 0, tau = 0."""
     return all(m.kd > 0 and m.tau == 0 for m in cmd.motor_cmd[:12])
 
 
+class DelayLine:
+    """The lowcmds in flight: each is due `latency_s` after it arrived (on the stand-in's clock), and the motors
+    apply the newest one due, as a driver keeps applying its newest command; None before the first is due."""
+
+    def __init__(self, latency_s: float):
+        self.latency_s, self.queue, self.current = latency_s, deque(), None
+
+    def push(self, t: float, cmd) -> None:
+        self.queue.append((t, cmd))
+
+    def due(self, t: float):
+        while self.queue and self.queue[0][0] <= t - self.latency_s + DUE_TOLERANCE_S:
+            self.current = self.queue.popleft()[1]
+        return self.current
+
+
+def envelope_torque(tau: np.ndarray, qdot: np.ndarray, tau_max: np.ndarray, qdot_max: np.ndarray) -> np.ndarray:
+    """`tau` within a motor's linear torque-speed envelope: the torque that drives the joint along qdot falls from
+    tau_max at standstill to 0 at qdot_max; a braking torque keeps tau_max."""
+    drive = tau_max * np.clip(1.0 - np.abs(qdot) / qdot_max, 0.0, 1.0)
+    along = np.sign(tau) == np.sign(qdot)
+    return np.where(along, np.clip(tau, -drive, drive), np.clip(tau, -tau_max, tau_max))
+
+
+def await_answer(publish, arrived: threading.Condition, received, stop: threading.Event) -> bool:
+    """Lockstep: `publish()` a state and wait until `received()` (the lowcmds counted so far) grows, publishing it
+    again every REPUBLISH_S; False once `stop` is set."""
+    with arrived:
+        before = received()
+    while not stop.is_set():
+        publish()
+        with arrived:
+            if arrived.wait_for(lambda: received() > before, REPUBLISH_S):
+                return True
+    return False
+
+
+class Track:
+    """What the robot did in torque mode, each physics step: its body velocity (vx, vy, yaw rate) at the time since
+    the first lowcmd, and when it first fell (FallDetector's rule)."""
+
+    def __init__(self, dt: float):
+        self.dt, self.t, self.vel, self.falls, self.fell_at = dt, [], [], FallDetector(1), None
+
+    def add(self, t: float, data: mujoco.MjData) -> None:
+        v = body_frame(data.qpos[3:7], data.qvel[0:3])
+        self.t.append(t)
+        self.vel.append([v[0], v[1], data.qvel[5]])
+        self.falls.update(np.array([data.qpos[2]]), np.array([projected_gravity(data.qpos[3:7])[2] > 0]), self.dt)
+        if self.falls.count and self.fell_at is None:
+            self.fell_at = t
+
+    def settled(self) -> np.ndarray:
+        """The mean velocity over SETTLED_S (up to a fall); NaN without a step in it."""
+        t, vel = np.asarray(self.t), np.asarray(self.vel).reshape(-1, 3)
+        end = SETTLED_S[1] if self.fell_at is None else min(SETTLED_S[1], self.fell_at)
+        inside = (t >= SETTLED_S[0]) & (t < end)
+        return vel[inside].mean(axis=0) if inside.any() else np.full(3, np.nan)
+
+    def lines(self) -> str:
+        """The stand-ins' last lines: the settled velocity, the first fall."""
+        v = self.settled()
+        fall = "no fall" if self.fell_at is None else f"at {self.fell_at:.2f} s"
+        return (f"settled velocity, {SETTLED_S[0]:g}-{SETTLED_S[1]:g} s: vx {v[0]:.3f} vy {v[1]:.3f} yaw {v[2]:.3f}\n"
+                f"first fall: {fall}")
+
+
 class DDSStandIn:
     def __init__(self, sdk, export_dir: Path, command, domain: int = 0, fault=None, fault_at: float = 2.0,
                  lying: bool = True, settle_s: float = 0.0, lockstep: bool = False, world: str = "robot",
-                 remote_script: str = "", keyboard: Optional[Keyboard] = None):
+                 remote_script: str = "", keyboard: Optional[Keyboard] = None, latency_ms: float = 0.0):
         self.sdk, self.fault, self.fault_at, self.lockstep = sdk, fault, fault_at, lockstep
         self.remote_script, self.keyboard = parse_script(remote_script), keyboard
         spec = load_spec(export_dir)
@@ -82,6 +160,12 @@ class DDSStandIn:
         actuator_of = {int(self.model.actuator_trnid[a, 0]): a for a in range(self.model.nu)}
         self.actuators = np.array([actuator_of[self.model.joint(n).id] for n in names])
         self.ctrl_range = self.model.actuator_ctrlrange[self.actuators]
+        self.envelope = None  # (torque at standstill, speed of no driving torque) per joint, in the robot world
+        if world == "robot":
+            self.envelope = (np.array(go2.per_joint(names, go2.MOTOR_TORQUE)),
+                             np.array(go2.per_joint(names, go2.MOTOR_SPEED)))
+        self.delay = DelayLine(latency_ms / 1e3)
+        self.track = Track(self.dt)
         self.feet = [self.model.body(f"{leg}_foot").id for leg in SDK_LEGS]
         self.tilted = False
         self.torque_mode_height = float("nan")  # [m] the base's, at the last step in torque mode
@@ -122,6 +206,7 @@ class DDSStandIn:
         with self.lock:
             self.cmd, self.cmd_time = msg, time.monotonic()
             self.first_cmd_time = self.cmd_time if self.first_cmd_time is None else self.first_cmd_time
+            self.delay.push(self._since_first_cmd(), msg)
             self.received += 1
             self.cmd_damping = is_damping(msg)
             self.damping += self.cmd_damping
@@ -133,6 +218,8 @@ class DDSStandIn:
         m = [cmd.motor_cmd[i] for i in self.motors]
         q, dq = self.data.qpos[self.qadr], self.data.qvel[self.dadr]
         tau = np.array([c.tau + c.kp * (c.q - qi) + c.kd * (c.dq - dqi) for c, qi, dqi in zip(m, q, dq)])
+        if self.envelope is not None:
+            return envelope_torque(tau, dq, *self.envelope)
         return np.clip(tau, self.ctrl_range[:, 0], self.ctrl_range[:, 1])
 
     def _publish(self, tick: int) -> None:
@@ -197,46 +284,38 @@ class DDSStandIn:
         """Physics once the first lowcmd has come, until `seconds` after the start (simulated seconds in lockstep)
         or `stop`; the summary of what the robot did in torque mode (not damping; in real time, its newest lowcmd
         younger than COMMANDED_S)."""
-        summary, falls = Summary(robots=1), FallDetector(1)
-        (self._run_lockstep if self.lockstep else self._run_real_time)(seconds, summary, falls)
-        summary.falls, summary.seconds = falls.count, len(summary.cmd) * self.dt
+        summary = Summary(robots=1)
+        (self._run_lockstep if self.lockstep else self._run_real_time)(seconds, summary)
+        summary.falls, summary.seconds = self.track.falls.count, len(summary.cmd) * self.dt
         return summary
 
-    def _run_real_time(self, seconds: float, summary: Summary, falls: FallDetector) -> None:
+    def _run_real_time(self, seconds: float, summary: Summary) -> None:
         publisher = threading.Thread(target=self._publish_loop, daemon=True)
         publisher.start()
         t0, k = time.monotonic(), 0
         while not self.stop.is_set() and time.monotonic() - t0 < seconds:
             with self.lock:
-                tau = self._motor_torques(self.cmd)
+                applied = self.delay.due(self._since_first_cmd() or 0.0)
+                tau = self._motor_torques(applied)
                 if self.first_cmd_time is not None:
                     self._step(tau)
-            if time.monotonic() - self.cmd_time < COMMANDED_S and not self.cmd_damping:
-                self._record(summary, falls, tau)
+            if time.monotonic() - self.cmd_time < COMMANDED_S and applied is not None and not is_damping(applied):
+                self._record(summary, tau)
             k += 1
             time.sleep(max(0.0, t0 + k * self.dt - time.monotonic()))
         self.stop.set()
         publisher.join(timeout=1.0)
 
-    def _run_lockstep(self, seconds: float, summary: Summary, falls: FallDetector) -> None:
-        while self.steps * self.dt < seconds and (cmd := self._await_lowcmd(self.steps)) is not None:
-            tau = self._motor_torques(cmd)
+    def _run_lockstep(self, seconds: float, summary: Summary) -> None:
+        """Each step: the state out, the lowcmd that answers it in (`await_answer`), the lowcmd due applied."""
+        while self.steps * self.dt < seconds and await_answer(lambda: self._publish(self.steps), self.arrived,
+                                                              lambda: self.received, self.stop):
             with self.lock:
+                applied = self.delay.due(self.steps * self.dt)
+                tau = self._motor_torques(applied)
                 self._step(tau)
-            if not is_damping(cmd):
-                self._record(summary, falls, tau)
-
-    def _await_lowcmd(self, tick: int):
-        """Publishes the state as lowstate `tick` and returns the lowcmd that answers it, the first received after
-        it, publishing it again every REPUBLISH_S until one comes; None once `stop` is set."""
-        with self.lock:
-            before = self.received
-        while not self.stop.is_set():
-            self._publish(tick)
-            with self.arrived:
-                if self.arrived.wait_for(lambda: self.received > before, REPUBLISH_S):
-                    return self.cmd
-        return None
+            if applied is not None and not is_damping(applied):
+                self._record(summary, tau)
 
     def _step(self, tau: np.ndarray) -> None:
         """One physics step with the motors' torques `tau` (and the fault, when due); the caller holds `lock`."""
@@ -246,10 +325,10 @@ class DDSStandIn:
         mujoco.mj_step(self.model, self.data)
         self.steps += 1
 
-    def _record(self, summary: Summary, falls: FallDetector, tau: np.ndarray) -> None:
+    def _record(self, summary: Summary, tau: np.ndarray) -> None:
         d = self.data
         self.torque_mode_height = float(d.qpos[2])
         v = body_frame(d.qpos[3:7], d.qvel[0:3])
-        falls.update(np.array([d.qpos[2]]), np.array([projected_gravity(d.qpos[3:7])[2] > 0]), self.dt)
+        self.track.add(self._since_first_cmd(), d)
         summary.add(self.command[None], np.array([[v[0], v[1], d.qvel[5]]]), tau[None], np.zeros((1, 12)), [0.0])
 

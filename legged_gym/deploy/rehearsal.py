@@ -1,7 +1,8 @@
 """The loopback rehearsal: go2_dds_sim.py and deploy_go2.py as two processes, the way a robot owner runs them.
 
-In real time (the default, `rehearse_go2.py`'s table) or in lockstep (`lockstep`, the tests): both processes
-with --lockstep, the physics stepped once per lowcmd. A loaded CPU cannot keep deploy_go2's 200 Hz, and its
+In real time (the default, `rehearse_go2.py`'s table) or in lockstep (`lockstep`, the tests and the readiness
+matrix): both processes with --lockstep, the physics stepped once per lowcmd; `latency_ms`, the stand-in applies
+each lowcmd that many milliseconds (lockstep: physics steps) late. A loaded CPU cannot keep deploy_go2's 200 Hz, and its
 late ticks are latency that trips the policy; lockstep checks the same DDS messages, CRC, motor order, safety
 layer and controller deterministically, and should equal deploy_mujoco's lockstep rollout but for float32.
 """
@@ -40,12 +41,12 @@ def own_core(process: str):
     return lambda: os.sched_setaffinity(0, {core})
 
 
-def start_stand_in(args: list[str], script: str = "go2_dds_sim") -> tuple[subprocess.Popen, str]:
-    """The stand-in `script` (go2_dds_sim, or unitree_mujoco_sim) with `args` on its own core, once its channels are
-    open (its line "<script>: ..."), and what it has said so far. A fixed head start was not enough on a busy
-    machine: deploy_go2 gave up waiting for lowstate before the stand-in had imported."""
+def start_stand_in(args: list[str], script: str = "go2_dds_sim", pin: bool = True) -> tuple[subprocess.Popen, str]:
+    """The stand-in `script` (go2_dds_sim, or unitree_mujoco_sim) with `args` on its own core (`pin`), once its
+    channels are open (its line "<script>: ..."), and what it has said so far. A fixed head start was not enough on a
+    busy machine: deploy_go2 gave up waiting for lowstate before the stand-in had imported."""
     sim = subprocess.Popen([sys.executable, str(SCRIPTS / f"{script}.py"), *args], stdout=subprocess.PIPE,
-                           stderr=subprocess.STDOUT, text=True, preexec_fn=own_core("sim"))
+                           stderr=subprocess.STDOUT, text=True, preexec_fn=own_core("sim") if pin else None)
     marker = "unitree_mujoco:" if script == "unitree_mujoco_sim" else f"{script}:"
     watchdog = threading.Timer(STAND_IN_START_S, sim.kill)
     watchdog.start()
@@ -85,6 +86,24 @@ class Rehearsal:
     def falls(self) -> int:
         return int(re.search(r"falls: (\d+) of", self.sim_out).group(1))
 
+    @property
+    def fell_at(self) -> Optional[float]:
+        """[s] after the first lowcmd, when the robot first fell in torque mode; None: it did not."""
+        found = re.search(r"first fall: at ([\d.]+) s", self.sim_out)
+        return float(found.group(1)) if found else None
+
+    @property
+    def tripped(self) -> Optional[tuple[float, str]]:
+        """When deploy_go2's safety layer latched damping mode and why; None: no trigger."""
+        found = re.search(r"safety: damping mode at ([\d.]+) s: (.+)", self.deploy_out)
+        return (float(found.group(1)), found.group(2)) if found else None
+
+    @property
+    def settled(self) -> np.ndarray:
+        """[m/s, m/s, rad/s] the mean body velocity over dds_sim.SETTLED_S (up to a fall); NaN without one."""
+        found = re.search(r"settled velocity, .+: vx (\S+) vy (\S+) yaw (\S+)", self.sim_out)
+        return np.array([float(x) for x in found.groups()])
+
     def past_trained_range(self, export_dir: Path) -> tuple[float, str]:
         """[rad] the farthest a joint went past the range its policy was trained to keep (deploy.json's
         `joint_limits`) while the policy ran, stand-up included, and which joint; from deploy_go2's run log."""
@@ -104,28 +123,31 @@ def own_domain() -> int:
 
 def rehearse(export_dir: Path, command, seconds: float, fault=None, fault_at: float = 2.0, domain=None,
              deploy_args=(), lockstep: bool = False, world: str = "robot", remote: str = "",
-             unitree_mujoco: Optional[Path] = None) -> Rehearsal:
+             unitree_mujoco: Optional[Path] = None, latency_ms: float = 0.0) -> Rehearsal:
     """`command` None: deploy_go2 steered by the stand-in's scripted `remote` (remote.py's format); otherwise a
     scripted run at `command`. `world`: the stand-in's (sim2sim.WORLDS). `unitree_mujoco`: a checkout of Unitree's
-    simulator, the stand-in instead of go2_dds_sim (real time; no remote, fault or world). `domain`: by default this
-    process's own (`own_domain`)."""
+    simulator, the stand-in instead of go2_dds_sim (no remote, fault or world). `domain`: by default this process's
+    own (`own_domain`). The processes are pinned to cores in real time only: lockstep's figures do not depend on
+    it, and concurrent lockstep rehearsals share the cores better unpinned."""
     domain = own_domain() if domain is None else domain
     cmd = ",".join(str(c) for c in (command if command is not None else [0.0, 0.0, 0.0]))
     pacing = ["--lockstep"] if lockstep else []
-    sim_args = ["--policy", str(export_dir), "--domain", str(domain), "--seconds", str(seconds + 120), "--command", cmd]
+    sim_args = ["--policy", str(export_dir), "--domain", str(domain), "--seconds", str(seconds + 120), "--command", cmd,
+                "--latency_ms", str(latency_ms), *pacing]
     if unitree_mujoco is not None:
-        sim, first = start_stand_in([*sim_args, "--unitree_mujoco", str(unitree_mujoco)], "unitree_mujoco_sim")
+        sim, first = start_stand_in([*sim_args, "--unitree_mujoco", str(unitree_mujoco)], "unitree_mujoco_sim",
+                                    pin=not lockstep)
     else:
-        sim_args += ["--world", world, "--remote", remote, *pacing]
+        sim_args += ["--world", world, "--remote", remote]
         if fault:
             sim_args += ["--fault", fault, "--fault_at", str(fault_at)]
-        sim, first = start_stand_in(sim_args)
+        sim, first = start_stand_in(sim_args, pin=not lockstep)
     steer = ["--command", cmd] if command is not None else []
     try:
         deploy = subprocess.run([sys.executable, str(SCRIPTS / "deploy_go2.py"), "--policy", str(export_dir),
                                  "--net", "lo", "--domain", str(domain), "--seconds", str(seconds), *steer,
                                  *pacing, *deploy_args], capture_output=True, text=True, timeout=seconds + 60,
-                                preexec_fn=own_core("deploy"))
+                                preexec_fn=None if lockstep else own_core("deploy"))
         sim.send_signal(signal.SIGINT)  # Ctrl-C ends the stand-in once deploy_go2 has exited
         sim_out = first + sim.communicate(timeout=30)[0]
     finally:

@@ -4,8 +4,9 @@ worlds a robot-side run can meet.
 "training": the export's scene.xml, the world the policy was trained in (its joint stops, this project's joint
 model and contacts). "robot": the Go2 as it is built, the DDS stand-in's default: the mechanical joint ranges
 (deploy.json's `mechanical_joint_limits`), Unitree's joint model (damping 0.1 N m s/rad, friction loss 0.2 N m,
-armature 0.01 kg m^2) and Unitree's foot contact (friction 0.4, torsional and rolling, elliptic cones), with
-the solver converged rather than fast. The robot starts from the scene's `start` keyframe; the sensors are the
+armature 0.01 kg m^2), Unitree's foot contact (friction 0.4, torsional and rolling, elliptic cones) and its
+motors' torque at standstill as the actuators' range (`go2.MOTOR_TORQUE`: the calf's 45.43 N m, not the MJCF's
+35.55), with the solver converged rather than fast. The robot starts from the scene's `start` keyframe; the sensors are the
 scene's IMU (orientation, gyroscope, accelerometer) and joint encoders.
 """
 
@@ -41,7 +42,8 @@ def load_world(export_dir: Path, spec: dict, world: str = "training") -> mujoco.
 
 
 def as_built(scene: mujoco.MjSpec, spec: dict) -> None:
-    """The Go2 as it is built, in place: mechanical stops, Unitree's joints and feet, a converged solver."""
+    """The Go2 as it is built, in place: mechanical stops, Unitree's joints, feet and motors, a converged
+    solver."""
     if "mechanical_joint_limits" not in spec:
         raise ConfigError("deploy.json has no mechanical_joint_limits (an export from before them): export the "
                           "policy again with play.py, or use the training world.")
@@ -50,6 +52,9 @@ def as_built(scene: mujoco.MjSpec, spec: dict) -> None:
         joint.range = list(limits)
         joint.damping = [go2.UNITREE_JOINT["damping"], 0.0, 0.0]  # viscous only (MuJoCo's damping polynomial)
         joint.frictionloss, joint.armature = go2.UNITREE_JOINT["frictionloss"], go2.UNITREE_JOINT["armature"]
+    for actuator in scene.actuators:
+        bound = go2.per_joint([actuator.target], go2.MOTOR_TORQUE)[0]
+        actuator.ctrlrange = [-bound, bound]
     for pair in scene.pairs:
         if pair.geomname2.endswith("_foot_collision"):
             pair.condim, pair.friction = 6, list(go2.UNITREE_FOOT_FRICTION)

@@ -3,9 +3,17 @@ the robot: the rehearsal against a world that is not ours.
 
 The user's checkout gives the Go2 MJCF (`unitree_robots/go2/scene.xml`, Unitree's masses, joints, feet and
 contacts) and the bridge (`simulate_python/unitree_sdk2py_bridge.py`: rt/lowstate from the MJCF's sensors, each
-rt/lowcmd applied to the motors as it arrives). Nothing of it is copied here; this module only loads them and
-steps the physics in real time at 5 ms, without Unitree's viewer, from the robot lying in the export's default
-pose. Changes to the scene, both stated on the first line: the obstacle course in front of the robot is removed
+rt/lowcmd applied to the motors as it arrives, tau + kp (q_cmd - q) + kd (dq_cmd - dq) on the sensors of that
+moment). Nothing of it is copied here; this module only loads them and steps the physics at 5 ms, without Unitree's
+viewer, from the robot lying in the export's default pose. MuJoCo computes the sensors before it integrates a
+step, so the bridge's lowstate is the state one step (5 ms) before the physics' own: Unitree's simulator as it is.
+
+In real time by default, as Unitree runs it. Lockstep (`lockstep`, with deploy_go2.py --lockstep, as go2_dds_sim's):
+the bridge's lowstate thread is stopped and each step publishes its lowstate once (the bridge's own
+PublishLowState, with the step as its tick), waits for the lowcmd that answers it and steps the physics: the same
+run whatever the CPU. `latency_ms` (or lockstep): the bridge's lowcmd subscription is closed and each step hands the
+lowcmd due (`dds_sim.DelayLine`, `latency_ms` after it arrived) to the bridge's own handler, which computes its
+kp and kd terms on the sensors of that step, as a motor driver does. Changes to the scene, both stated on the first line: the obstacle course in front of the robot is removed
 (bars 1.2 m ahead), and the visual meshes are dropped when the checkout lacks them (a snapshot may; collisions
 are primitives, so the physics is the same).
 """
@@ -18,11 +26,10 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from legged_gym.deploy.dds_sim import is_damping
+from legged_gym.deploy.dds_sim import DelayLine, Track, await_answer, is_damping
 from legged_gym.deploy.export import start_qpos
-from legged_gym.deploy.observation import body_frame, projected_gravity
+from legged_gym.deploy.observation import body_frame
 from legged_gym.deploy.spec import load_spec
-from legged_gym.metrics.falls import FallDetector
 from legged_gym.metrics.summary import Summary
 from legged_gym.utils.errors import ConfigError
 
@@ -68,7 +75,8 @@ def load_bridge(checkout: Path):
 class UnitreeStandIn:
     """The scene and Unitree's bridge on `domain`, the robot lying in the export's default pose."""
 
-    def __init__(self, sdk, checkout: Path, export_dir: Path, domain: int):
+    def __init__(self, sdk, checkout: Path, export_dir: Path, domain: int, lockstep: bool = False,
+                 latency_ms: float = 0.0):
         spec = load_spec(export_dir)
         self.model, self.changes = unitree_scene(checkout)
         self.data = mujoco.MjData(self.model)
@@ -78,30 +86,63 @@ class UnitreeStandIn:
         mujoco.mj_forward(self.model, self.data)
         sdk.channel.ChannelFactoryInitialize(domain, "lo")
         self.bridge = load_bridge(checkout)(self.model, self.data)
-        self.torque_mode = False  # the newest lowcmd is in torque mode (not damping): what the summary records
+        self.lockstep, self.delayed, self.steps = lockstep, lockstep or latency_ms > 0, 0
+        if self.delayed:
+            self.bridge.low_cmd_suber.Close()
+        if lockstep:
+            self.bridge.lowStateThread.Wait(1.0)
+        self.delay, self.track = DelayLine(latency_ms / 1e3), Track(DT)
+        self.torque_mode = False  # the lowcmd applied is in torque mode (not damping): what the summary records
+        self.arrived, self.received = threading.Condition(), 0
         self._sub = sdk.channel.ChannelSubscriber("rt/lowcmd", sdk.LowCmd_)  # beside the bridge's own
         self._sub.Init(self._on_lowcmd, 10)
         self.stop = threading.Event()
         self.highest = float("nan")  # [m] the base's highest in torque mode
 
     def _on_lowcmd(self, msg) -> None:
-        self.torque_mode = not is_damping(msg)
+        with self.arrived:
+            self.delay.push(self.steps * DT, msg)
+            self.received += 1
+            self.arrived.notify_all()
+        if not self.delayed:
+            self.torque_mode = not is_damping(msg)
+
+    def _publish(self) -> None:
+        """The bridge's lowstate, its tick the step's; 1-based, as the bridge's own thread may have sent tick 0."""
+        self.bridge.low_state.tick = self.steps + 1
+        self.bridge.PublishLowState()
+
+    def _apply_due(self) -> None:
+        """The lowcmd due at this step, through the bridge's handler (its kp, kd terms on the sensors of now)."""
+        with self.arrived:
+            cmd = self.delay.due(self.steps * DT)
+        if cmd is not None:
+            self.bridge.LowCmdHandler(cmd)
+            self.torque_mode = not is_damping(cmd)
 
     def run(self, seconds: float, command) -> Summary:
-        """Real-time physics for `seconds`; the summary of the robot while its lowcmd is in torque mode."""
-        summary, falls, k, t0 = Summary(robots=1), FallDetector(1), 0, time.monotonic()
+        """The physics for `seconds` (simulated: in lockstep, from the first lowcmd); the summary of the robot while
+        the lowcmd applied is in torque mode."""
+        summary, t0 = Summary(robots=1), time.monotonic()
         self.highest = 0.0
         cmd = np.asarray(command, dtype=np.float64)[None]
-        while not self.stop.is_set() and k * DT < seconds:
+        while not self.stop.is_set() and self.steps * DT < seconds:
+            if self.lockstep and not await_answer(self._publish, self.arrived, lambda: self.received, self.stop):
+                break
+            if self.delayed:
+                self._apply_due()
             mujoco.mj_step(self.model, self.data)
-            k += 1
-            d = self.data
+            self.steps += 1
             if self.torque_mode:
-                v = body_frame(d.qpos[3:7], d.qvel[0:3])
-                falls.update(np.array([d.qpos[2]]), np.array([projected_gravity(d.qpos[3:7])[2] > 0]), DT)
-                summary.add(cmd, np.array([[v[0], v[1], d.qvel[5]]]), d.actuator_force[None].copy(),
-                            np.zeros((1, 12)), [0.0])
-                self.highest = max(self.highest, float(d.qpos[2]))
-            time.sleep(max(0.0, t0 + k * DT - time.monotonic()))
-        summary.falls, summary.seconds = falls.count, len(summary.cmd) * DT
+                self._record(summary, cmd)
+            if not self.lockstep:
+                time.sleep(max(0.0, t0 + self.steps * DT - time.monotonic()))
+        summary.falls, summary.seconds = self.track.falls.count, len(summary.cmd) * DT
         return summary
+
+    def _record(self, summary: Summary, cmd: np.ndarray) -> None:
+        d = self.data
+        v = body_frame(d.qpos[3:7], d.qvel[0:3])
+        self.track.add(self.steps * DT, d)
+        summary.add(cmd, np.array([[v[0], v[1], d.qvel[5]]]), d.actuator_force[None].copy(), np.zeros((1, 12)), [0.0])
+        self.highest = max(self.highest, float(d.qpos[2]))

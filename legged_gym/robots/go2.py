@@ -10,8 +10,14 @@ FEET = ("FL_foot", "FR_foot", "RL_foot", "RR_foot")
 LYING = {"hip": 0.1, "thigh": 1.45, "calf": -2.5}  # [rad] SATA's start: lying flat, legs folded
 STANDING = {"hip": 0.1, "thigh": 0.8, "calf": -1.5}  # [rad] standing on the feet (front thighs; legged_gym's)
 REAR_STAND_THIGH = 1.0  # [rad] legged_gym's Go2 stands with its rear thighs further back
+# The paper's numbers, which the SATA tasks train with: its Table III gives a Go1's calf (20.07 rad/s), and the
+# MJCF's calf torque bound is 35.55 N m
 TAU_END = 23.5  # [N m] SATA's full-capacity torque limit, every joint (paper Table III)
-QDOT_LIMIT = (30.1, 30.1, 20.07)  # [rad/s] hip, thigh, calf: the Go2's joint-speed limits (paper Table III)
+QDOT_LIMIT = (30.1, 30.1, 20.07)  # [rad/s] hip, thigh, calf: the joint-speed limits of the paper's Table III
+# The Go2's motors as built (Unitree's go2_description URDF, its joints' effort and velocity; the calf's motor sits
+# behind a 1.92 knee reduction): what the stand-in's robot world applies, a linear torque-speed envelope
+MOTOR_TORQUE = (23.7, 23.7, 45.43)  # [N m] hip, thigh, calf: the torque at standstill
+MOTOR_SPEED = (30.1, 30.1, 15.70)  # [rad/s] hip, thigh, calf: the speed at which the torque that drives is 0
 
 
 def part(joint_name: str) -> str:
@@ -22,6 +28,11 @@ def part(joint_name: str) -> str:
 def mirrored(joint_name: str, left_value: float) -> float:
     """A left leg's joint value for this joint: right hips negated."""
     return -left_value if part(joint_name) == "hip" and joint_name[1] == "R" else left_value
+
+
+def per_joint(joint_names, by_part: tuple) -> list[float]:
+    """A (hip, thigh, calf) triple, e.g. MOTOR_TORQUE, as one value per joint of `joint_names`."""
+    return [by_part[("hip", "thigh", "calf").index(part(n))] for n in joint_names]
 
 
 def pose(joint_names, by_part: dict) -> list[float]:

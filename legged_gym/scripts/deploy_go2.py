@@ -30,9 +30,9 @@ prints loop-timing statistics, what tripped the safety layer, the warnings and
 the log's path. Exit status: 0, or 3 when a trigger other than Ctrl-C, the
 remote's damping or its end engaged damping mode.
 
-`--lockstep`, against `go2_dds_sim.py --lockstep` only: each tick answers the
-stand-in's next lowstate instead of the wall clock's 5 ms, and the stand-in steps
-its physics once per lowcmd; the same messages, safety layer and controller, but
+`--lockstep`, against `go2_dds_sim.py --lockstep` or `unitree_mujoco_sim.py
+--lockstep` only: each tick answers the stand-in's next lowstate instead of the
+wall clock's 5 ms, and the stand-in steps its physics once per lowcmd; the same messages, safety layer and controller, but
 deterministic, where a loaded CPU cannot keep 200 Hz (legged_gym/deploy/robot_loop.py).
 """
 
@@ -73,7 +73,7 @@ def parse_args(argv=None):
                    help=f"the run log (MCAP; default {RUN_LOG_DIR}/<time>_<task>.mcap)")
     p.add_argument("--dry_run", action="store_true", help="read the robot and run the policy; send no lowcmd")
     p.add_argument("--lockstep", action="store_true",
-                   help="pace by go2_dds_sim.py --lockstep's lowstate instead of the wall clock (needs --net lo)")
+                   help="pace by a stand-in's lockstep lowstate instead of the wall clock (needs --net lo)")
     p.add_argument("--release_sport_mode", action="store_true",
                    help="switch off Unitree's sport-mode service first (it sends lowcmd of its own)")
     d = SafetyCfg()

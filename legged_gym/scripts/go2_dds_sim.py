@@ -20,6 +20,9 @@ says what each does).
 each answering the state published before it, and counts simulated seconds: the
 same messages and safety layer, deterministic where a loaded CPU cannot keep
 200 Hz and late ticks would add latency the policy was not trained with.
+`--latency_ms` applies each lowcmd that long after it arrived (in lockstep, that
+many physics steps), its kp and kd terms on the joint state of that moment, as a
+motor driver does: a robot's actuation latency, deterministically.
 """
 
 import argparse
@@ -59,26 +62,31 @@ def main(argv=None) -> int:
     p.add_argument("--fault_at", type=float, default=2.0, help="[s] after the first lowcmd, when the fault starts")
     p.add_argument("--lockstep", action="store_true",
                    help="one physics step per lowcmd, on simulated time (with deploy_go2.py --lockstep)")
+    p.add_argument("--latency_ms", type=float, default=0.0,
+                   help="apply each lowcmd this long after it arrives (lockstep: whole physics steps, rounded up)")
     p.add_argument("--world", choices=WORLDS, default="robot",
                    help="the Go2 as it is built (default), or the export's training scene")
     remote = p.add_mutually_exclusive_group()
     remote.add_argument("--remote", default="", help='a scripted remote, "T:HELD; ...", e.g. "0:L2+A; 2:ly=1; 8:"')
     remote.add_argument("--keyboard", action="store_true", help="this terminal's keys as the remote")
     args = p.parse_args(argv)
+    if args.latency_ms < 0:
+        p.error("--latency_ms is a delay: give 0 or more")
     sys.setswitchinterval(REALTIME_SWITCH_S)
     try:
         export_dir = pretrained_policy_dir(args.pretrained) if args.pretrained else Path(args.policy)
         keyboard = Keyboard() if args.keyboard else None
         sim = DDSStandIn(import_sdk(), export_dir, args.command, args.domain, args.fault, args.fault_at,
                          lying=args.start == "lying", settle_s=args.settle_s, lockstep=args.lockstep,
-                         world=args.world, remote_script=args.remote, keyboard=keyboard)
+                         world=args.world, remote_script=args.remote, keyboard=keyboard,
+                         latency_ms=args.latency_ms)
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: sim.stop.set())
     print(f"go2_dds_sim: {export_dir} on lo, domain {args.domain}, {args.world} world"
-          f"{', lockstep' if args.lockstep else ''}", flush=True)
+          f"{', lockstep' if args.lockstep else ''}, lowcmd applied {args.latency_ms:g} ms late", flush=True)
     if keyboard is not None:
         print(KEYBOARD_HELP, flush=True)
         threading.Thread(target=read_keys, args=(keyboard, sim.stop), daemon=True).start()
@@ -87,6 +95,7 @@ def main(argv=None) -> int:
     print(f"lowcmd: {sim.received} received ({sim.damping} in damping mode), {sim.dropped} dropped for a bad CRC; "
           f"lowstate: {sim.published} published, longest gap {sim.max_gap_s * 1e3:.1f} ms", flush=True)
     print(f"base height at the end of torque mode: {sim.torque_mode_height:.3f} m", flush=True)
+    print(sim.track.lines(), flush=True)
     return 0
 
 

@@ -5,12 +5,22 @@ unitree_sim.py): the rehearsal against a world that is not this project's.
     python legged_gym/scripts/unitree_mujoco_sim.py --unitree_mujoco ~/unitree_mujoco --pretrained --seconds 14 &
     python legged_gym/scripts/deploy_go2.py --pretrained --net lo --domain 1 --command 1,0,0 --seconds 10
 
+    python legged_gym/scripts/unitree_mujoco_sim.py --unitree_mujoco ~/unitree_mujoco --pretrained --seconds 14 \
+        --lockstep --latency_ms 20 &
+    python legged_gym/scripts/deploy_go2.py --pretrained --net lo --domain 1 --command 1,0,0 --seconds 10 --lockstep
+
 Loads the checkout's Go2 scene (flat: its obstacle course removed) and its
 bridge, lays the robot in the export's default pose, steps the physics in real
 time at 5 ms until --seconds pass or Ctrl-C, and prints what the robot did in
 play.py's table (`--command` is only the reference for its tracking rows). The
 bridge has no remote without a gamepad: drive deploy_go2 with --command, or plug
 a gamepad in and set unitree_mujoco's config.USE_JOYSTICK.
+
+`--lockstep` (with deploy_go2.py --lockstep, as go2_dds_sim.py's) publishes each
+step's lowstate once, waits for the lowcmd that answers it, then steps: the same
+run, twice alike, however busy the CPU. `--latency_ms` applies each lowcmd that
+long after it arrived (lockstep: whole physics steps, rounded up), its kp and kd
+terms on the sensors of that moment, as a motor driver does.
 """
 
 import argparse
@@ -33,23 +43,33 @@ def main(argv=None) -> int:
     source.add_argument("--policy", help="an exported policy folder: its default (lying) pose")
     source.add_argument("--pretrained", metavar="TASK", nargs="?", const=ROBOT_POLICY)
     p.add_argument("--domain", type=int, default=1, help="DDS domain id (default 1, unitree_mujoco's)")
-    p.add_argument("--seconds", type=float, default=60.0)
+    p.add_argument("--seconds", type=float, default=60.0, help="how long to run (simulated seconds in lockstep)")
+    p.add_argument("--lockstep", action="store_true",
+                   help="one physics step per lowcmd, on simulated time (with deploy_go2.py --lockstep)")
+    p.add_argument("--latency_ms", type=float, default=0.0,
+                   help="apply each lowcmd this long after it arrives (lockstep: whole physics steps, rounded up)")
     p.add_argument("--command", type=parse_command, default=[0.0, 0.0, 0.0],
                    help="the command deploy_go2 was given, for the tracking rows of the summary")
     args = p.parse_args(argv)
+    if args.latency_ms < 0:
+        p.error("--latency_ms is a delay: give 0 or more")
     sys.setswitchinterval(REALTIME_SWITCH_S)
     try:
         export_dir = pretrained_policy_dir(args.pretrained) if args.pretrained else Path(args.policy)
-        sim = UnitreeStandIn(import_sdk(), args.unitree_mujoco, export_dir, args.domain)
+        sim = UnitreeStandIn(import_sdk(), args.unitree_mujoco, export_dir, args.domain, args.lockstep,
+                             args.latency_ms)
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: sim.stop.set())
-    print(f"unitree_mujoco: {args.unitree_mujoco} on lo, domain {args.domain}; {'; '.join(sim.changes)}", flush=True)
+    print(f"unitree_mujoco: {args.unitree_mujoco} on lo, domain {args.domain}"
+          f"{', lockstep' if args.lockstep else ''}, lowcmd applied {args.latency_ms:g} ms late; "
+          f"{'; '.join(sim.changes)}", flush=True)
     summary = sim.run(args.seconds, args.command)
     print(summary.table(internals=False) if summary.cmd else "no lowcmd: nothing to summarize", flush=True)
     print(f"base height, highest: {sim.highest:.3f} m", flush=True)
+    print(sim.track.lines(), flush=True)
     return 0
 
 
