@@ -33,7 +33,7 @@ from pathlib import Path
 from legged_gym.evaluation import records
 from legged_gym.evaluation.conditions import NOMINAL, latency_overrides
 from legged_gym.evaluation.policies import EnvSettings, PolicySource, add_policy_args, load
-from legged_gym.evaluation.protocol import (COMMANDS, eval_line, mean_over_seeds, protocol_overrides, report,
+from legged_gym.evaluation.protocol import (COMMANDS, eval_line, pooled_over_seeds, protocol_overrides, report,
                                             run_protocol, seed_spread, summary)
 from legged_gym.utils.machine import cpu_model
 from legged_gym.utils.runs import LOG_ROOT, checkpoints
@@ -84,7 +84,7 @@ def main(argv=None) -> int:
                                      args.seconds))
             if len(seeds) > 1:
                 print(f"seed {seed}: {eval_line(runs[-1])}", flush=True)
-        results = mean_over_seeds(runs)
+        results = pooled_over_seeds(runs)
         if args.record:
             print(f"Recorded in {record(args, loaded[0], results)}")
     except ConfigError as err:

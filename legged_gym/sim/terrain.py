@@ -3,10 +3,17 @@
 The heightfield follows the release's mix (no curriculum): a grid of square
 tiles, each a pyramid slope (up or down) with a flat top where the robots
 spawn; `smooth_slope_fraction` of the tiles are smooth, the rest carry uniform
-roughness of up to `roughness` metres peak to peak. All simulations share the
-one terrain (every batch simulation holds one robot), spread over it by their
-spawn origins. Heights under the robots come from a bilinear lookup of the same
-samples MuJoCo collides with.
+roughness of up to `roughness` metres peak to peak. The `random` layout draws
+each tile's slope and surface; the `graded` layout gives the tiles every slope
+in even steps up to `max_slope`, up and down in turn, with every
+1/`smooth_slope_fraction`-th tile smooth, so that the mix is exact rather than
+drawn. `seed` draws the ground apart from the robots: the
+evaluation protocol fixes it, so that its seed draws the robots only. All
+simulations share the one terrain (every batch simulation holds one robot),
+spread over it by their spawn origins: a random tile each, or (`spawn=
+every_tile`) robot i on tile i modulo the tiles, so that every block of as many
+robots as tiles covers the whole ground. Heights under the robots come from a
+bilinear lookup of the same samples MuJoCo collides with.
 """
 
 from dataclasses import dataclass
@@ -37,6 +44,9 @@ class TerrainCfg:
     platform_size: float = 2.0  # [m] flat square at each tile's centre
     smooth_slope_fraction: float = 0.2  # release: 20% smooth, 80% rough slopes
     spawn_spread: float = 0.8  # [m] spawn offset from a tile centre, each axis
+    layout: str = "random"  # "random": each tile's slope and surface drawn; "graded": the exact mix, in even steps
+    spawn: str = "random"  # "random": a tile drawn for each robot; "every_tile": robot i on tile i % tiles
+    seed: Optional[int] = None  # the ground's own seed; None: the env's seed draws it
     friction: float = 1.0  # nominal; randomization overrides it per simulation
     # MuJoCo's solref of the robot-ground contacts (time constant [s], damping ratio); MuJoCo's default.
     # A larger time constant is a softer floor (the soft-terrain scenario)
@@ -61,8 +71,10 @@ def bilinear(grid: torch.Tensor, x: torch.Tensor, y: torch.Tensor, spacing: floa
 
 class Terrain:
     def __init__(self, cfg: TerrainCfg, rng: np.random.Generator):
-        if cfg.mesh_type not in ("plane", "heightfield"):
-            raise ConfigError(f"terrain.mesh_type must be 'plane' or 'heightfield', got '{cfg.mesh_type}'.")
+        for name, allowed in (("mesh_type", ("plane", "heightfield")), ("layout", ("random", "graded")),
+                              ("spawn", ("random", "every_tile"))):
+            if getattr(cfg, name) not in allowed:
+                raise ConfigError(f"terrain.{name} must be one of {', '.join(allowed)}; got '{getattr(cfg, name)}'.")
         self.cfg = cfg
         self.origin = (0.0, 0.0)  # [m] world position of the first height sample
         if cfg.mesh_type == "plane":
@@ -71,7 +83,17 @@ class Terrain:
             self.tile_centres = np.zeros((1, 2))
         else:
             self.spacing = cfg.horizontal_scale
-            self.heights, self.tile_centres = self._generate(rng)
+            ground_rng = rng if cfg.seed is None else np.random.default_rng(cfg.seed)
+            self.heights, self.tile_centres = self._generate(ground_rng)
+
+    def graded_tiles(self) -> tuple[np.ndarray, np.ndarray]:
+        """The graded layout: each tile's slope (rise over run; up, then down, at each step) and whether it is
+        rough, in row-major tile order."""
+        cfg, n = self.cfg, self.cfg.num_rows * self.cfg.num_cols
+        i = np.arange(n)
+        slopes = (i // 2 + 0.5) / ((n + 1) // 2) * cfg.max_slope * np.where(i % 2, -1.0, 1.0)
+        smooth = np.floor((i + 1) * cfg.smooth_slope_fraction) > np.floor(i * cfg.smooth_slope_fraction)
+        return slopes, ~smooth
 
     def _generate(self, rng: np.random.Generator):
         cfg = self.cfg
@@ -79,20 +101,22 @@ class Terrain:
         border = int(round(cfg.border_size / cfg.horizontal_scale))
         heights = np.zeros((cfg.num_cols * tile + 2 * border + 1, cfg.num_rows * tile + 2 * border + 1))
         centres = []
+        slopes, rough = self.graded_tiles() if cfg.layout == "graded" else (None, None)
         for row in range(cfg.num_rows):
             for col in range(cfg.num_cols):
-                patch = self._slope_tile(tile, rng)
-                if rng.random() >= cfg.smooth_slope_fraction:
+                i = row * cfg.num_cols + col
+                slope = rng.uniform(0.0, cfg.max_slope) * rng.choice([-1.0, 1.0]) if slopes is None else slopes[i]
+                patch = self._slope_tile(tile, slope)
+                if (rng.random() >= cfg.smooth_slope_fraction) if rough is None else rough[i]:
                     patch = patch + self._roughness(tile, rng)
                 x0, y0 = border + row * tile, border + col * tile
                 heights[y0:y0 + tile, x0:x0 + tile] = patch
                 centres.append(((x0 + tile / 2) * self.spacing, (y0 + tile / 2) * self.spacing))
         return torch.from_numpy(heights).float(), np.array(centres)
 
-    def _slope_tile(self, tile: int, rng: np.random.Generator) -> np.ndarray:
-        """A pyramid rising (or falling) at a random slope to a flat centre platform."""
+    def _slope_tile(self, tile: int, slope: float) -> np.ndarray:
+        """A pyramid rising (slope > 0) or falling to a flat centre platform."""
         cfg = self.cfg
-        slope = rng.uniform(0.0, cfg.max_slope) * rng.choice([-1.0, 1.0])
         coords = (np.arange(tile) + 0.5) * cfg.horizontal_scale - cfg.tile_size / 2
         to_edge = cfg.tile_size / 2 - np.maximum(np.abs(coords)[None, :], np.abs(coords)[:, None])
         return slope * np.minimum(to_edge, (cfg.tile_size - cfg.platform_size) / 2)
@@ -164,7 +188,11 @@ class Terrain:
         return F.grid_sample(self.heights[None, None], grid, mode="bilinear", align_corners=True).reshape(x.shape)
 
     def spawn_origins(self, num_envs: int, rng: np.random.Generator) -> np.ndarray:
-        """(num_envs, 2) spawn points: a random tile centre each, jittered within its platform."""
-        tiles = rng.integers(0, len(self.tile_centres), num_envs)
+        """(num_envs, 2) spawn points: a tile centre each (drawn, or every tile in turn), jittered within its
+        platform."""
+        if self.cfg.spawn == "every_tile":
+            tiles = np.arange(num_envs) % len(self.tile_centres)
+        else:
+            tiles = rng.integers(0, len(self.tile_centres), num_envs)
         jitter = rng.uniform(-self.cfg.spawn_spread, self.cfg.spawn_spread, (num_envs, 2))
         return self.tile_centres[tiles] + (jitter if self.cfg.mesh_type == "heightfield" else 0.0)

@@ -72,3 +72,35 @@ def test_a_window_holds_the_samples_around_a_point_and_draws_where_they_lie():
     floor = model.geom("floor").id
     assert model.geom_pos[floor, :2] == pytest.approx([9.0, 7.0])  # the hfield is centred on its geom
     assert model.hfield_nrow[0] == 41 and model.geom_type[floor] == mujoco.mjtGeom.mjGEOM_HFIELD
+
+
+def test_the_graded_layout_holds_every_slope_up_and_down_and_the_smooth_share():
+    terrain = Terrain(TerrainCfg(layout="graded", **SMALL), np.random.default_rng(0))
+    slopes, rough = terrain.graded_tiles()
+    assert np.allclose(np.sort(np.abs(slopes)), np.repeat((np.arange(5) + 0.5) / 5 * 0.3, 2)[:9])
+    assert (slopes[::2] > 0).all() and (slopes[1::2] < 0).all()
+    eight = Terrain(TerrainCfg(layout="graded"), np.random.default_rng(0)).graded_tiles()[1]
+    assert (~eight).sum() == 12 and 8 == len(np.unique(np.arange(64)[~eight] // 8))  # 20 %, spread over rows
+
+
+def test_a_seeded_ground_is_the_same_whatever_the_envs_seed_and_drawn_by_it_otherwise():
+    cfg = TerrainCfg(layout="graded", seed=7, **SMALL)
+    a, b = (Terrain(cfg, np.random.default_rng(s)).heights for s in (1, 2))
+    assert torch.equal(a, b)
+    unseeded = TerrainCfg(layout="graded", **SMALL)
+    c, d = (Terrain(unseeded, np.random.default_rng(s)).heights for s in (1, 2))
+    assert not torch.equal(c, d)
+
+
+def test_every_tile_spawn_puts_each_block_of_robots_on_all_tiles():
+    terrain = Terrain(TerrainCfg(spawn="every_tile", **SMALL), np.random.default_rng(0))
+    origins = terrain.spawn_origins(18, np.random.default_rng(0))
+    tile = np.argmin(((origins[:, None] - terrain.tile_centres[None]) ** 2).sum(-1), 1)
+    assert (tile == np.arange(18) % 9).all()
+
+
+@pytest.mark.parametrize("field", ["layout", "spawn"])
+def test_an_unknown_layout_or_spawn_is_a_clear_error(field):
+    from legged_gym.utils.errors import ConfigError
+    with pytest.raises(ConfigError, match=f"terrain.{field} must be one of"):
+        Terrain(TerrainCfg(**{field: "spiral"}), np.random.default_rng(0))
