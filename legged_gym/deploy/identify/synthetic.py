@@ -1,0 +1,86 @@
+"""A synthetic Go2 on the stand: known joints and latency, encoders with noise, and the excitation loop as the
+robot runs it, written as a run log the fit reads like a real one.
+
+The physics is the fit's own (`model.FIT_DT`): this robot proves the estimator, the excitation and the
+noise's effect, not MuJoCo's fidelity to a Go2. (At a 0.5 ms step, the fit's 1 ms discretization alone moved
+the armature by 1 % and friction loss by 0.5 %, more than 60 s of data's interval.) Each 5 ms tick the loop
+reads the encoders (the true state plus noise, quantized), computes the excitation's torque and sends it;
+the motors apply it `latency_s` later (rounded to the physics step), scaled by the motor strength, until the
+next command lands.
+
+Encoder noise (`EncoderNoise`), an assumption, not a measurement: the Go2's joint encoder resolves
+2 pi / (2^15 x 6.33) = 3.0e-5 rad (a 15-bit encoder on the rotor, a 6.33:1 gear), read with white noise of
+1e-4 rad; the driver's velocity, a filtered difference of that encoder, with white noise of 0.05 rad/s.
+"""
+
+import json
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import mujoco
+import numpy as np
+from tqdm import tqdm
+
+from legged_gym.deploy.identify.excitation import Excitation, ExcitationCfg
+from legged_gym.deploy.identify.model import FIT_DT, JointModel, Layout, apply, hung_spec
+from legged_gym.deploy.run_log import RunLogWriter, run_metadata
+from legged_gym.deploy.spec import load_spec
+
+SIM_DT = FIT_DT
+EXCITE_MODE = "excite"  # the run log's `mode` while the excitation runs
+
+
+@dataclass
+class EncoderNoise:
+    q_resolution: float = 2 * np.pi / (2 ** 15 * 6.33)  # [rad]
+    q_std: float = 1e-4  # [rad]
+    dq_std: float = 0.05  # [rad/s]
+
+    def read(self, q: np.ndarray, dq: np.ndarray, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+        q = q + rng.normal(0.0, self.q_std, q.shape)
+        if self.q_resolution > 0:
+            q = np.round(q / self.q_resolution) * self.q_resolution
+        return q, dq + rng.normal(0.0, self.dq_std, dq.shape)
+
+
+def hung_robot(export_dir: Path, spec: dict, joints: JointModel) -> tuple[mujoco.MjModel, Layout]:
+    model = apply(hung_spec(export_dir, spec, SIM_DT), spec["joint_names"], joints).compile()
+    return model, Layout.of(model, spec["joint_names"])
+
+
+def tick_record(q, dq, tau, applied, mode: str) -> dict:
+    """A tick as the robot loop logs it: the hung base reads upright and still, the feet carry nothing."""
+    n = len(q)
+    return {"mode": mode, "q": q, "dq": dq, "tau_est": applied, "quat": np.array([1.0, 0.0, 0.0, 0.0]),
+            "gyro": np.zeros(3), "acc": np.array([0.0, 0.0, 9.81]), "foot_force": np.zeros(4), "tau": tau,
+            "kd": np.zeros(n), "age_ms": 0.0}
+
+
+def simulate_run(export_dir: Path, joints: JointModel, log_path: Path, cfg: ExcitationCfg = ExcitationCfg(),
+                 noise: EncoderNoise = EncoderNoise(), seed: int = 0, progress: bool = False) -> Path:
+    """The excitation on the synthetic robot `joints`, logged to `log_path` (the truth in the log's metadata,
+    `synthetic_truth`, which a fit never reads)."""
+    spec = load_spec(export_dir)
+    excitation = Excitation(cfg, spec)
+    model, layout = hung_robot(export_dir, spec, joints)
+    data = mujoco.MjData(model)
+    data.qpos[layout.qadr] = excitation.hold
+    mujoco.mj_forward(model, data)
+    tick_dt = spec["control"]["sim_dt"]
+    substeps, lag = int(round(tick_dt / SIM_DT)), int(round(joints.latency_s / SIM_DT))
+    ticks, rng = int(round(cfg.seconds / tick_dt)), np.random.default_rng(seed)
+    sent = np.zeros((ticks, len(layout.qadr)))
+    meta = run_metadata(export_dir, spec, ["synthetic", str(log_path)])
+    meta |= {"excitation": json.dumps(cfg.to_dict()), "synthetic_truth": json.dumps(asdict(joints)),
+             "encoder_noise": json.dumps(asdict(noise))}
+    log = RunLogWriter(log_path, meta)
+    for k in tqdm(range(ticks), desc="synthetic robot", unit="tick", disable=not progress, mininterval=1.0):
+        q, dq = noise.read(data.qpos[layout.qadr], data.qvel[layout.dadr], rng)
+        sent[k] = excitation.torque(k * tick_dt, q, dq)
+        for i in range(k * substeps, (k + 1) * substeps):
+            landed = (i - lag) // substeps  # the newest command at the motors
+            data.ctrl[layout.actuators] = sent[landed] if landed >= 0 else 0.0
+            mujoco.mj_step(model, data)
+        log.tick(k * tick_dt, tick_record(q, dq, sent[k], data.actuator_force[layout.actuators], EXCITE_MODE))
+    log.close()
+    return Path(log_path)
