@@ -93,7 +93,8 @@ def run_cell(export_dir: Path, world: str, latency_ms: float, command, seconds: 
              unitree_mujoco: Optional[Path] = None) -> Cell:
     """One lockstep rehearsal on `domain`; `world` "unitree" needs `unitree_mujoco`."""
     run = rehearse(export_dir, list(command), seconds, domain=domain, lockstep=True, latency_ms=latency_ms,
-                   world="robot", unitree_mujoco=unitree_mujoco if world == "unitree" else None)
+                   world="robot", unitree_mujoco=unitree_mujoco if world == "unitree" else None,
+                   deploy_args=["--end_on_trip", "--log", os.devnull])
     tripped_at, trigger = run.tripped or (None, None)
     return Cell(world, latency_ms, tuple(command), run.fell_at, tripped_at, trigger,
                 float(run.settled[int(np.flatnonzero(command)[0])]))
@@ -129,8 +130,8 @@ def table(cells: list[Cell]) -> str:
     for world in dict.fromkeys(c.world for c in cells):
         mine = [c for c in cells if c.world == world]
         commands = list(dict.fromkeys(c.command for c in mine))
-        out += [f"{WORLD_NAMES[world]}; a cell: walks / falls at / trips at (check), then the settled mean of the commanded "
-                f"component over {SETTLED_S[0]:g}-{SETTLED_S[1]:g} s and its error", "",
+        out += [f"{WORLD_NAMES[world]}; a cell: walks / falls at / trips at (check), then the settled mean of the "
+                f"commanded component over {SETTLED_S[0]:g}-{SETTLED_S[1]:g} s and its error", "",
                 "| latency ms | " + " | ".join(command_label(c) for c in commands) + " |",
                 "|---" * (len(commands) + 1) + "|"]
         for latency in dict.fromkeys(c.latency_ms for c in mine):

@@ -192,12 +192,14 @@ class Loop:
 
 
 def run(controller: Controller, link: Go2Link, safety: SafetyLayer, source: CommandSource, seconds: float,
-        stop: threading.Event, lockstep: bool = False, log: Optional[RunLogWriter] = None) -> LoopResult:
+        stop: threading.Event, lockstep: bool = False, log: Optional[RunLogWriter] = None,
+        end_on_trip: bool = False) -> LoopResult:
     """Torque mode for `seconds` unless the safety layer latches damping mode; the run ends (time up, Ctrl-C via
     `stop`, or the remote's end combination) with DAMPING_BEFORE_EXIT_S of damping mode, so that the motors never
     keep a last torque. Before the policy starts (the remote's start combination; at once with a fixed command)
     the motors are in damping mode. `lockstep`: paced by the stand-in's lowstate instead of the wall clock
-    (`Pacer`). `log`: every tick and event written to it."""
+    (`Pacer`). `log`: every tick and event written to it. `end_on_trip`: a trigger ends the run too (the readiness
+    matrix: a tripped cell has nothing more to show)."""
     loop = Loop(controller, link, safety, log, lockstep)
     link.wait_for_state(2.0)
     pacer, zeros = Pacer(link, controller.sim_dt, lockstep), np.zeros(len(link.motors))
@@ -207,7 +209,8 @@ def run(controller: Controller, link: Go2Link, safety: SafetyLayer, source: Comm
         remote = loop.read_remote(reading, t)
         if stop.is_set() and loop.ending is None:
             safety.trip("Ctrl-C", t)
-        if loop.ending is None and (stop.is_set() or t >= seconds or remote.pressed("end")):
+        if loop.ending is None and (stop.is_set() or t >= seconds or remote.pressed("end")
+                                    or (end_on_trip and safety.tripped)):
             loop.ending, loop.mode = t, "ending"
             loop.note(t, "mode", "run ending" + (" (remote)" if remote.pressed("end") else ""))
         if loop.ending is not None and t - loop.ending > DAMPING_BEFORE_EXIT_S:

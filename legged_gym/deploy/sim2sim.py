@@ -6,8 +6,8 @@ model and contacts). "robot": the Go2 as it is built, the DDS stand-in's default
 (deploy.json's `mechanical_joint_limits`), Unitree's joint model (damping 0.1 N m s/rad, friction loss 0.2 N m,
 armature 0.01 kg m^2), Unitree's foot contact (friction 0.4, torsional and rolling, elliptic cones) and its
 motors' torque at standstill as the actuators' range (`go2.MOTOR_TORQUE`: the calf's 45.43 N m, not the MJCF's
-35.55), with the solver converged rather than fast. The robot starts from the scene's `start` keyframe; the sensors are the
-scene's IMU (orientation, gyroscope, accelerometer) and joint encoders.
+35.55), with the solver converged rather than fast. The robot starts from the scene's `start` keyframe; the
+sensors are the scene's IMU (orientation, gyroscope, accelerometer) and joint encoders.
 """
 
 import time

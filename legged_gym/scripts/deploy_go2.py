@@ -30,10 +30,10 @@ prints loop-timing statistics, what tripped the safety layer, the warnings and
 the log's path. Exit status: 0, or 3 when a trigger other than Ctrl-C, the
 remote's damping or its end engaged damping mode.
 
-`--lockstep`, against `go2_dds_sim.py --lockstep` or `unitree_mujoco_sim.py
---lockstep` only: each tick answers the stand-in's next lowstate instead of the
-wall clock's 5 ms, and the stand-in steps its physics once per lowcmd; the same messages, safety layer and controller, but
-deterministic, where a loaded CPU cannot keep 200 Hz (legged_gym/deploy/robot_loop.py).
+`--lockstep`, against `go2_dds_sim.py --lockstep` or `unitree_mujoco_sim.py --lockstep` only: each tick answers
+the stand-in's next lowstate instead of the wall clock's 5 ms, and the stand-in steps its physics once per lowcmd;
+the same messages, safety layer and controller, but deterministic, where a loaded CPU cannot keep 200 Hz
+(legged_gym/deploy/robot_loop.py). `--end_on_trip` ends the run when a check trips (the readiness matrix's cells).
 """
 
 import argparse
@@ -74,6 +74,7 @@ def parse_args(argv=None):
     p.add_argument("--dry_run", action="store_true", help="read the robot and run the policy; send no lowcmd")
     p.add_argument("--lockstep", action="store_true",
                    help="pace by a stand-in's lockstep lowstate instead of the wall clock (needs --net lo)")
+    p.add_argument("--end_on_trip", action="store_true", help="end the run (after its damping) when a check trips")
     p.add_argument("--release_sport_mode", action="store_true",
                    help="switch off Unitree's sport-mode service first (it sends lowcmd of its own)")
     d = SafetyCfg()
@@ -86,8 +87,7 @@ def parse_args(argv=None):
     p.add_argument("--damping", type=float, default=d.damping, help="kd [N m s/rad] in damping mode")
     args = p.parse_args(argv)
     if args.lockstep and (args.net != "lo" or args.dry_run):
-        p.error("--lockstep paces the run by go2_dds_sim.py --lockstep's lowstate: use it with --net lo, "
-                "without --dry_run")
+        p.error("--lockstep paces the run by a stand-in's lockstep lowstate: use it with --net lo, without --dry_run")
     return args
 
 
@@ -115,7 +115,7 @@ def main(argv=None) -> int:
         log = RunLogWriter(log_path, run_metadata(export_dir, controller.spec, sys.argv))
         print(f"{export_dir}: {controller.spec['task']} at {1 / controller.sim_dt:.0f} Hz on {args.net}, "
               f"{describe(controller, args.command, args.dry_run)}", flush=True)
-        result = run(controller, link, safety, source, seconds, stop, args.lockstep, log)
+        result = run(controller, link, safety, source, seconds, stop, args.lockstep, log, args.end_on_trip)
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2

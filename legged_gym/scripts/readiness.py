@@ -57,6 +57,8 @@ def report(export_dir: Path, cells, stopwatch: Stopwatch) -> str:
     lines = [f"# Readiness: {export_dir.name}", "", table(cells)]
     if ready:
         lines.append(f"Ready: every cell up to {REQUIRED_MS} ms walks with no trigger, within the vx tolerance.")
+    elif not failing:
+        lines.append(f"Not ready: no cell up to {REQUIRED_MS} ms, where the requirement lies.")
     else:
         lines.append(f"Not ready: {len(failing)} cells up to {REQUIRED_MS} ms fail: "
                      + "; ".join(f"{c.world} {c.latency_ms:g} ms {command_label(c.command)}" for c in failing))

@@ -15,12 +15,14 @@ import numpy as np
 import pytest
 
 from legged_gym.deploy import sim2sim
+from legged_gym.deploy.dds_sim import DelayLine, envelope_torque
 from legged_gym.deploy.rehearsal import SCRIPTS, Rehearsal, own_core, own_domain, rehearse, start_stand_in
 from legged_gym.deploy.replay import log_series, side_figures, simulate
 from legged_gym.deploy.run_log import FLUSH_S, read_run_log
 from legged_gym.deploy.safety import SafetyCfg
 from legged_gym.deploy.spec import load_spec
 from legged_gym.deploy.unitree import import_sdk, lowcmd_crc, sdk_motor_index
+from legged_gym.robots import go2
 from legged_gym.utils.errors import ConfigError
 from legged_gym.utils.runs import pretrained_policy_dir
 
@@ -114,6 +116,42 @@ def test_dds_lockstep_stand_in_applies_each_lowcmd_in_the_step_it_arrives(dds):
     # a stand-in that applied each lowcmd one physics step late would be latency 1, which the band excludes
     latency_1 = sim2sim.rollout(LATENCY_SENSITIVE, [1.0, 0.0, 0.0], 6.0, latency_substeps=1).figures()
     assert not within(latency_1["tau_mean"], lockstep["tau_mean"], LOCKSTEP_REL), latency_1["tau_mean"]
+
+
+def test_dds_lockstep_latency_applies_each_lowcmd_n_steps_late_as_deploy_mujocos_latency(dds):
+    # 5 ms is one physics step: the rehearsal should then agree with deploy_mujoco's latency 1, not its latency 0
+    run = rehearse(LATENCY_SENSITIVE, [1.0, 0.0, 0.0], 6.0, lockstep=True, world="training", latency_ms=5.0)
+    assert "no trigger" in run.deploy_out and run.falls == 0, run.deploy_out + run.sim_out
+    tau = run.figure("torque |tau|")[0]
+    late = sim2sim.rollout(LATENCY_SENSITIVE, [1.0, 0.0, 0.0], 6.0, latency_substeps=1).figures()["tau_mean"]
+    at_once = sim2sim.rollout(LATENCY_SENSITIVE, [1.0, 0.0, 0.0], 6.0).figures()["tau_mean"]
+    assert within(tau, late, LOCKSTEP_REL) and not within(tau, at_once, LOCKSTEP_REL), (tau, late, at_once)
+
+
+def test_dds_lockstep_rehearsal_with_latency_is_the_same_run_twice(dds):
+    runs = [rehearse(POLICY, [1.0, 0.0, 0.0], 4.0, lockstep=True, latency_ms=20.0) for _ in range(2)]
+    rows = [[r.figure(row) for row in ("achieved", "tracking error", "torque |tau|")] for r in runs]
+    assert rows[0] == rows[1] and runs[0].settled.tolist() == runs[1].settled.tolist(), rows
+
+
+def test_dds_delay_line_applies_the_newest_lowcmd_due_and_holds_it():
+    line = DelayLine(0.010)
+    line.push(0.0, "a")
+    line.push(0.005, "b")
+    assert line.due(0.005) is None and line.due(0.010) == "a" and line.due(0.015) == "b" and line.due(1.0) == "b"
+    assert DelayLine(0.0).due(0.0) is None
+
+
+def test_dds_stand_in_motors_keep_the_go2s_torque_speed_envelope():
+    names = ["FL_hip_joint", "FL_calf_joint", "FR_calf_joint", "RL_calf_joint"]
+    tau_max, qdot_max = np.array(go2.per_joint(names, go2.MOTOR_TORQUE)), np.array(go2.per_joint(names, go2.MOTOR_SPEED))
+    assert tau_max.tolist() == [23.7, 45.43, 45.43, 45.43] and qdot_max.tolist() == [30.1, 15.70, 15.70, 15.70]
+    tau = envelope_torque(np.array([100.0, 100.0, 100.0, -100.0]), np.array([0.0, 0.0, 7.85, 7.85]), tau_max, qdot_max)
+    # standstill: the full torque (the calf's 45.43 N m, not the MJCF's 35.55); half the calf's speed limit: half the
+    # torque that drives the joint along its motion, the full torque that brakes it
+    assert tau == pytest.approx([23.7, 45.43, 45.43 / 2, -45.43])
+    assert envelope_torque(np.array([5.0]), np.array([-20.0]), tau_max[1:2], qdot_max[1:2]) == pytest.approx([5.0])
+    assert envelope_torque(np.array([5.0]), np.array([20.0]), tau_max[1:2], qdot_max[1:2]) == pytest.approx([0.0])
 
 
 def trip_time(deploy_out: str) -> float:
@@ -273,6 +311,17 @@ def test_dds_unitree_mujoco_stands_the_robot_policy_up_with_no_trigger_and_it_wa
     run = rehearse(POLICY, [1.0, 0.0, 0.0], 6.0, unitree_mujoco=Path(checkout))  # real time: nothing else running
     assert "no trigger" in run.deploy_out, run.deploy_out + run.sim_out
     assert run.figure("achieved")[0] >= 0.5 and run.falls == 0, run.sim_out
+
+
+def test_dds_unitree_mujoco_lockstep_with_latency_is_the_same_run_twice(dds):
+    checkout = os.environ.get("UNITREE_MUJOCO")
+    if not checkout:
+        pytest.skip("set UNITREE_MUJOCO to a unitreerobotics/unitree_mujoco checkout to rehearse against it")
+    runs = [rehearse(POLICY, [1.0, 0.0, 0.0], 5.0, lockstep=True, latency_ms=20.0, unitree_mujoco=Path(checkout))
+            for _ in range(2)]
+    assert all("lockstep, lowcmd applied 20 ms late" in r.sim_out for r in runs), runs[0].sim_out
+    rows = [[r.figure(row) for row in ("achieved", "tracking error", "torque |tau|")] for r in runs]
+    assert rows[0] == rows[1] and runs[0].tripped == runs[1].tripped, (rows, runs[0].tripped, runs[1].tripped)
 
 
 def test_rehearsal_puts_the_stand_in_and_the_controller_on_different_cores():
