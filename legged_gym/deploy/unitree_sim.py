@@ -100,12 +100,13 @@ class UnitreeStandIn:
         self.highest = float("nan")  # [m] the base's highest in torque mode
 
     def _on_lowcmd(self, msg) -> None:
+        if not self.delayed:  # the bridge applies it as it arrives
+            self.torque_mode = not is_damping(msg)
+            return
         with self.arrived:
             self.delay.push(self.steps * DT, msg)
             self.received += 1
             self.arrived.notify_all()
-        if not self.delayed:
-            self.torque_mode = not is_damping(msg)
 
     def _publish(self) -> None:
         """The bridge's lowstate, its tick the step's; 1-based, as the bridge's own thread may have sent tick 0."""
