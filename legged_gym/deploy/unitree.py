@@ -17,6 +17,7 @@ import sys
 import threading
 import time
 import types
+import zlib
 from dataclasses import dataclass
 from typing import Optional
 
@@ -70,26 +71,15 @@ def state_from_lowstate(msg, motors: np.ndarray) -> RobotState:
 _LOWCMD_LAYOUT = "<4B4IH2x" + "B3x5f3I" * NUM_MOTORS + "4B" + "55Bx2I"  # 812 bytes, crc last
 
 
-def _crc_table() -> list[int]:
-    table = []
-    for byte in range(256):
-        crc = byte << 24
-        for _ in range(8):
-            crc = ((crc << 1) ^ 0x04C11DB7) if crc & 0x80000000 else crc << 1
-        table.append(crc & 0xFFFFFFFF)
-    return table
-
-
-_CRC_TABLE = _crc_table()
+# each byte's bits reversed: CRC-32/MPEG-2 is zlib's CRC-32 on bit-reversed bytes, its register reversed
+_BIT_REVERSED = bytes(int(f"{byte:08b}"[::-1], 2) for byte in range(256))
 
 
 def crc32_words(words) -> int:
     """CRC-32/MPEG-2 (poly 0x04C11DB7, init 0xFFFFFFFF, no reflection) of 32-bit words, most significant bit
-    first: Unitree's `crc32_core`."""
-    crc = 0xFFFFFFFF
-    for byte in struct.pack(f">{len(words)}I", *words):
-        crc = ((crc << 8) & 0xFFFFFFFF) ^ _CRC_TABLE[(crc >> 24) ^ byte]
-    return crc
+    first: Unitree's `crc32_core`, computed by zlib (the byte-wise Python loop cost 0.2 ms a lowcmd, twice a tick)."""
+    reflected = zlib.crc32(struct.pack(f">{len(words)}I", *words).translate(_BIT_REVERSED)) ^ 0xFFFFFFFF
+    return int(f"{reflected:032b}"[::-1], 2)
 
 
 def lowcmd_crc(cmd) -> int:
