@@ -13,8 +13,9 @@ the fitted model predicts the robot.
 
 Intervals: from the Jacobian at the optimum (`sysid.calculate_intervals`), simultaneous 95 % (Bonferroni over
 the parameters: all of them inside at once, not each in 19 of 20 fits), and widened by the residual's
-autocorrelation: neighbouring ticks' errors are not independent (a chunk's first velocity, measured with
-noise, runs through the chunk), and an interval that counted every tick as new would be too narrow.
+correlation of the errors within a chunk (a chunk's first velocity, measured with noise, runs through it): the
+chunk-clustered sandwich estimate of each parameter's variance over the one that counts every tick as
+independent, where it is larger.
 """
 
 import os
@@ -41,7 +42,7 @@ BOUNDS = {"damping": (0.0, 5.0), "friction_loss": (0.0, 3.0), "armature": (1e-4,
 FD_EPS = 1e-6  # finite-difference step, relative above 1: far over the converged solver's noise
 MAX_ITER = 25  # on the coarse chunks; each iteration's cost is one rollout per parameter and chunk
 COARSE_EVERY = 4  # the fit converges on every 4th chunk, then polishes on all of them
-FINE_ITER = 4
+FINE_ITER = 8
 AT_BOUND = 1e-3  # of the bound's range
 MAX_REL_INTERVAL = 0.5
 
@@ -123,6 +124,15 @@ class Problem:
         mean time into the chunk, which dominates a correct model's q error."""
         return float(np.hypot(self.noise.q_std, self.noise.dq_std * self.cuts.ticks * self.log.tick_dt / 2))
 
+    def first_velocity(self, s: int) -> np.ndarray:
+        """A chunk's first dq: the measured one and q's central difference, weighted by their noise. A first
+        velocity off by the encoders' 0.05 rad/s biases the fit (a lighter rotor forgets it sooner: armature
+        1 % low on 60 s); q's difference over two ticks is about 4x less noisy."""
+        log, dt = self.log, self.log.t[s + 1] - self.log.t[s - 1]
+        difference = (log.q[s + 1] - log.q[s - 1]) / dt
+        var_difference, var_measured = 2 * self.noise.q_std ** 2 / dt ** 2, self.noise.dq_std ** 2
+        return (difference * var_measured + log.dq[s] * var_difference) / (var_measured + var_difference)
+
     @property
     def steps(self) -> int:
         return int(round(self.cuts.ticks * self.log.tick_dt / FIT_DT))
@@ -134,7 +144,7 @@ class Problem:
         out = []
         for s in starts:
             qpos, qvel = np.zeros(model.nq), np.zeros(model.nv)
-            qpos[self.layout.qadr], qvel[self.layout.dadr] = log.q[s], log.dq[s]
+            qpos[self.layout.qadr], qvel[self.layout.dadr] = log.q[s], self.first_velocity(s)
             initial = sysid.create_initial_state(model, qpos, qvel)
             initial[0] = log.t[s]
             measured = sysid.TimeSeries.from_custom_map(log.t[s + 1:s + n], np.hstack([log.q, log.dq])[s + 1:s + n],
@@ -227,23 +237,21 @@ class FitResult:
     wall_s: float
     chunk_s: float
     holdout_s: float
-    widening: float  # the intervals' factor for the residual's autocorrelation
+    widening: np.ndarray  # per parameter, the intervals' factor for the errors' correlation within a chunk
 
     def estimate(self, name: str) -> Estimate:
         return next(e for e in self.estimates if e.name == name)
 
 
-def integrated_autocorrelation(res: np.ndarray) -> float:
-    """(chunks, ticks, signals) residuals: 1 + 2 x the pooled autocorrelation summed over lags up to its first
-    non-positive value; the variance of a mean grows by this factor over independent ticks'."""
-    x = res - res.mean(axis=1, keepdims=True)
-    var, tau = np.mean(x * x), 1.0
-    for lag in range(1, x.shape[1] // 2):
-        rho = np.mean(x[:, lag:] * x[:, :-lag]) / var
-        if rho <= 0:
-            break
-        tau += 2 * rho
-    return float(tau)
+def chunk_robust_factor(jac: np.ndarray, r: np.ndarray, chunks: int) -> np.ndarray:
+    """Per parameter, how much wider the chunk-clustered (sandwich) standard error is than the one that counts
+    every tick as independent, at least 1: errors within a chunk are correlated (its first state, measured
+    with noise, runs through it), across chunks they are not."""
+    h_inv = np.linalg.pinv(jac.T @ jac)
+    s2 = float(r @ r) / (r.size - jac.shape[1])
+    scores = np.einsum("cri,cr->ci", jac.reshape(chunks, -1, jac.shape[1]), r.reshape(chunks, -1))
+    robust = h_inv @ (scores.T @ scores) @ h_inv
+    return np.sqrt(np.maximum(np.diag(robust) / (s2 * np.diag(h_inv)), 1.0))
 
 
 def progress_bar(total: int, show: bool):
@@ -269,8 +277,9 @@ def optimize(problem: Problem, start: sysid.ParameterDict, starts: np.ndarray, m
     return params, residual
 
 
-def intervals(problem: Problem, params: sysid.ParameterDict, residual) -> tuple[np.ndarray, float]:
-    """95 % half-widths at the optimum, widened by the residual's autocorrelation; and that factor."""
+def intervals(problem: Problem, params: sysid.ParameterDict, residual) -> tuple[np.ndarray, np.ndarray]:
+    """Simultaneous 95 % half-widths at the optimum, widened for the errors' correlation within a chunk; and
+    each parameter's widening."""
     x = params.as_vector()
     lo, hi = params.get_bounds()
 
@@ -281,8 +290,7 @@ def intervals(problem: Problem, params: sysid.ParameterDict, residual) -> tuple[
                                          [lo.reshape(-1, 1), hi.reshape(-1, 1)])
     params.update_from_vector(x)
     _, half = sysid.calculate_intervals([r.ravel()], jac, alpha=0.05 / len(x))
-    per_chunk = r.reshape(len(problem.cuts.train), problem.cuts.ticks - 1, -1)
-    widening = np.sqrt(integrated_autocorrelation(per_chunk))
+    widening = chunk_robust_factor(jac, r.ravel(), len(problem.cuts.train))
     return half * widening, widening
 
 
