@@ -13,9 +13,11 @@ the bridge's lowstate thread is stopped and each step publishes its lowstate onc
 PublishLowState, with the step as its tick), waits for the lowcmd that answers it and steps the physics: the same
 run whatever the CPU. `latency_ms` (or lockstep): the bridge's lowcmd subscription is closed and each step hands the
 lowcmd due (`dds_sim.DelayLine`, `latency_ms` after it arrived) to the bridge's own handler, which computes its
-kp and kd terms on the sensors of that step, as a motor driver does. Changes to the scene, both stated on the first line: the obstacle course in front of the robot is removed
-(bars 1.2 m ahead), and the visual meshes are dropped when the checkout lacks them (a snapshot may; collisions
-are primitives, so the physics is the same).
+kp and kd terms on the sensors of that step, as a motor driver does.
+
+Changes to the scene, both stated on the first line: the obstacle course in front of the robot is removed (bars
+1.2 m ahead), and the visual meshes are dropped when the checkout lacks them (a snapshot may; collisions are
+primitives, so the physics is the same).
 """
 
 import sys
