@@ -18,6 +18,7 @@ chunk-clustered sandwich estimate of each parameter's variance over the one that
 independent, where it is larger.
 """
 
+import io
 import os
 import time
 from dataclasses import dataclass, field
@@ -40,6 +41,7 @@ HOLDOUT_S = 12.0
 BOUNDS = {"damping": (0.0, 5.0), "friction_loss": (0.0, 3.0), "armature": (1e-4, 0.2),
           "motor_strength": (0.5, 1.5), "latency": (0.0, 0.04)}
 FD_EPS = 1e-6  # finite-difference step, relative above 1: far over the converged solver's noise
+XTOL = 1e-3  # a step this small moved the cost by under 1e-4 of itself on 60 s of log
 MAX_ITER = 25  # on the coarse chunks; each iteration's cost is one rollout per parameter and chunk
 COARSE_EVERY = 4  # the fit converges on every 4th chunk, then polishes on all of them
 FINE_ITER = 8
@@ -273,7 +275,8 @@ def progress_bar(total: int, show: bool):
 def optimize(problem: Problem, start: sysid.ParameterDict, starts: np.ndarray, max_iter: int, callback):
     residual = problem.residual_fn(starts)
     params, _ = sysid.optimize(start, residual, optimizer="mujoco", verbose=False, max_iters=max_iter,
-                               eps=FD_EPS, x_scale="jac", iter_callback=callback)
+                               eps=FD_EPS, xtol=XTOL, x_scale="jac", iter_callback=callback,
+                               output=io.StringIO())  # the bar reports progress; the optimizer's lines would not
     return params, residual
 
 

@@ -1,0 +1,135 @@
+"""Identifying a hung Go2: the excitation's bounds, the hung model, the latency's staircase, and the fit
+recovering a synthetic robot of known joints and latency from its noisy log; the whole path over DDS."""
+
+import threading
+import types
+
+import mujoco
+import numpy as np
+import pytest
+
+from legged_gym.deploy.identify import fit as identify_fit
+from legged_gym.deploy.identify.excitation import Excitation, ExcitationCfg, carries_weight
+from legged_gym.deploy.identify.model import JointModel, Layout, apply, hung_spec
+from legged_gym.deploy.identify.stand import excite, refuse_unless_hung
+from legged_gym.deploy.identify.stand_log import read_stand_log
+from legged_gym.deploy.identify.synthetic import simulate_run
+from legged_gym.deploy.run_log import RunLogWriter, run_metadata
+from legged_gym.deploy.safety import SafetyCfg, SafetyLayer
+from legged_gym.deploy.spec import load_spec
+from legged_gym.scripts import identify_go2
+from legged_gym.utils.errors import ConfigError
+from legged_gym.utils.runs import pretrained_policy_dir
+
+POLICY = pretrained_policy_dir("go2_sata_robot")
+SPEC = load_spec(POLICY)
+TRUTH = JointModel.uniform(damping=0.8, friction_loss=0.3, armature=0.02, motor_strength=0.9, latency_s=0.015)
+
+
+def test_the_delayed_torque_is_the_staircase_averaged_over_each_step():
+    ticks, tau = np.arange(4) * 0.005, np.array([[1.0], [2.0], [3.0], [4.0]])
+    steps = identify_fit.delayed_torque(ticks, tau, 0.0075, np.array([0.005]), 10, 0.001)[0, :, 0]
+    # tick 0's torque lands at 7.5 ms, tick 1's at 12.5 ms: steps from 5 ms hold 1, then the half step, then 2
+    assert steps == pytest.approx([1, 1, 1.0, 1.0, 1.0, 1.0, 1.0, 1.5, 2.0, 2.0])
+
+
+def test_the_excitation_keeps_its_bounds_and_each_joint_its_own_frequencies():
+    cfg = ExcitationCfg(seconds=20.0)
+    e = Excitation(cfg, SPEC)
+    assert len(np.unique(e.freqs)) == e.freqs.size  # no two joints share a frequency
+    far = e.hold + 2.0  # far from the hold: the PD alone would ask for 24 N m
+    assert np.abs(e.torque(5.0, far, np.zeros(12))).max() == pytest.approx(cfg.torque_max)
+    assert e.envelope(0.0).max() == 0.0 and e.envelope(cfg.seconds).max() == pytest.approx(0.0, abs=1e-12)
+    assert e.trigger(e.hold, np.zeros(12)) is None
+    q = e.hold.copy()
+    q[1] = e.high[1] + 0.01
+    assert "FL_thigh_joint" in e.trigger(q, np.zeros(12))
+    assert "rad/s" in e.trigger(e.hold, np.full(12, cfg.max_speed + 1))
+    assert carries_weight([0, 3, 5, 0], cfg) is None and "carry weight" in carries_weight([0, 80, 90, 70], cfg)
+
+
+def test_it_refuses_to_start_when_the_feet_carry_weight():
+    e = Excitation(ExcitationCfg(), SPEC)
+    standing = types.SimpleNamespace(wait_for_state=lambda _: types.SimpleNamespace(
+        msg=types.SimpleNamespace(foot_force=[60, 55, 70, 65])))
+    with pytest.raises(ConfigError, match="hang the robot"):
+        refuse_unless_hung(standing, e)
+
+
+def test_the_hung_model_has_a_fixed_base_and_the_joints_it_is_given():
+    model = apply(hung_spec(POLICY, SPEC), SPEC["joint_names"], TRUTH).compile()
+    layout = Layout.of(model, SPEC["joint_names"])
+    assert model.nq == model.nv == model.nu == 12 and model.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_CONTACT
+    assert model.dof_damping[layout.dadr] == pytest.approx(np.full(12, 0.8))
+    assert model.dof_frictionloss[layout.dadr] == pytest.approx(np.full(12, 0.3))
+    assert model.actuator_gear[layout.actuators, 0] == pytest.approx(np.full(12, 0.9))
+
+
+def test_a_log_without_excitation_is_refused(tmp_path):
+    log = RunLogWriter(tmp_path / "walk.mcap", run_metadata(POLICY, SPEC))
+    for k in range(10):
+        log.tick(k * 0.005, {"mode": "policy", "q": np.zeros(12)})
+    log.close()
+    with pytest.raises(ConfigError, match="no excitation ticks"):
+        read_stand_log(tmp_path / "walk.mcap")
+
+
+def test_an_estimate_at_its_bound_or_with_a_wide_interval_is_not_identified():
+    assert identify_fit.Estimate("x", 0.5, 0.1, (0.0, 1.0), 0.5).identified
+    assert not identify_fit.Estimate("x", 0.0, 0.01, (0.0, 1.0), 0.5).identified
+    assert not identify_fit.Estimate("x", 0.5, 0.3, (0.0, 1.0), 0.5).identified
+
+
+@pytest.fixture(scope="module")
+def synthetic_fit(tmp_path_factory):
+    """10 s of excitation on the synthetic robot TRUTH, with the encoders' noise; 2.5 s held out."""
+    path = simulate_run(POLICY, TRUTH, tmp_path_factory.mktemp("identify") / "synthetic.mcap",
+                        ExcitationCfg(seconds=10.0), seed=3)
+    return identify_fit.fit(read_stand_log(path), holdout_s=2.5, progress=False)
+
+
+@pytest.mark.parametrize("quantity, tolerance", [("damping", 0.10), ("friction_loss", 0.10),
+                                                 ("motor_strength", 0.10), ("armature", 0.25)])
+def test_the_fit_recovers_each_joint_type(synthetic_fit, quantity, tolerance):
+    for kind in ("hip", "thigh", "calf"):
+        e = synthetic_fit.estimate(f"{kind}_{quantity}")
+        true = TRUTH.values[kind][quantity]
+        assert abs(e.value - true) <= tolerance * true and e.identified, (e, true)
+
+
+def test_the_fit_recovers_the_latency_and_predicts_the_held_out_seconds(synthetic_fit):
+    latency = synthetic_fit.estimate("latency")
+    assert abs(latency.value - TRUTH.latency_s) <= 0.0025 and latency.identified
+    assert synthetic_fit.residuals.ratio <= 0.5 and synthetic_fit.residuals.dq_after < 0.1  # noise: 0.05 rad/s
+
+
+@pytest.fixture(scope="module")
+def sdk():
+    from legged_gym.deploy.unitree import import_sdk
+    try:
+        return import_sdk()
+    except ConfigError as err:
+        pytest.skip(str(err).split(". Install")[0])
+
+
+def test_the_whole_path_over_dds_on_the_hung_stand_in(sdk, tmp_path, capsys):
+    from legged_gym.deploy.identify.stand_in import HungStandIn
+    from legged_gym.deploy.rehearsal import own_domain
+    from legged_gym.deploy.unitree import Go2Link
+    domain = own_domain()
+    sim = HungStandIn(sdk, POLICY, domain=domain, lockstep=True)
+    threading.Thread(target=sim.run, args=(60.0,), daemon=True).start()
+    link = Go2Link(sdk, SPEC["joint_names"], "lo", domain)
+    log = RunLogWriter(tmp_path / "stand.mcap", run_metadata(POLICY, SPEC))
+    try:
+        result = excite(link, SafetyLayer(SafetyCfg(), SPEC), Excitation(ExcitationCfg(seconds=9.0), SPEC), log,
+                        threading.Event(), SPEC["control"]["sim_dt"], lockstep=True, progress=False)
+    finally:
+        log.close()
+        sim.stop.set()
+    assert result.reason is None and result.excited_s >= 8.9
+    code = identify_go2.main([str(tmp_path / "stand.mcap"), "--holdout_s", "2", "--max_iter", "10"])
+    out = capsys.readouterr().out
+    assert code == 0 and "latency" in out and (tmp_path / "stand.json").is_file() and (tmp_path / "stand.png").is_file()
+    ratio = float(out.split("weighted residual x ")[1].split()[0])
+    assert ratio <= 0.5  # the stand-in's Unitree joints predict its held-out seconds better than the default
