@@ -8,7 +8,7 @@ setup(
     python_requires=">=3.10",
     install_requires=[
         "torch>=2.5,<=2.13.0",  # 2.13.0 is the local CPU build; an open range pulls a multi-GB CUDA build
-        "mujoco==4.0.1",
+        "mujoco[sysid]==4.0.1",  # mujoco.sysid: identify_go2.py's fit (scipy, plotly, tabulate, colorama)
         "rsl-rl-lib==5.5.1",
         "numpy",
         "tensorboard",
