@@ -30,7 +30,7 @@ import numpy as np
 from mujoco import sysid
 from tqdm import tqdm
 
-from legged_gym.deploy.identify.model import (FIT_DT, JOINT_TYPES, QUANTITIES, JointModel, Layout, groups,
+from legged_gym.deploy.identify.model import (FIT_DT, JOINT_TYPES, QUANTITIES, JointModel, Layout,
                                               hung_spec, set_joint_values)
 from legged_gym.deploy.identify.stand_log import StandLog
 from legged_gym.deploy.identify.synthetic import EncoderNoise
@@ -127,13 +127,15 @@ class Problem:
         return float(np.hypot(self.noise.q_std, self.noise.dq_std * self.cuts.ticks * self.log.tick_dt / 2))
 
     def first_velocity(self, s: int) -> np.ndarray:
-        """A chunk's first dq: the measured one and q's central difference, weighted by their noise. A first
+        """A chunk's first dq: the measured one and q's five-point derivative, weighted by their noise. A first
         velocity off by the encoders' 0.05 rad/s biases the fit (a lighter rotor forgets it sooner: armature
-        1 % low on 60 s); q's difference over two ticks is about 4x less noisy."""
-        log, dt = self.log, self.log.t[s + 1] - self.log.t[s - 1]
-        difference = (log.q[s + 1] - log.q[s - 1]) / dt
-        var_difference, var_measured = 2 * self.noise.q_std ** 2 / dt ** 2, self.noise.dq_std ** 2
-        return (difference * var_measured + log.dq[s] * var_difference) / (var_measured + var_difference)
+        1 % low on 60 s); the derivative is about 3x less noisy, and, unlike a central difference, nearly
+        blind to the jerk (which a central difference turned into 0.1 ms of latency)."""
+        log = self.log
+        dt = (log.t[s + 2] - log.t[s - 2]) / 4
+        derivative = (log.q[s - 2] - 8 * log.q[s - 1] + 8 * log.q[s + 1] - log.q[s + 2]) / (12 * dt)
+        var_derivative, var_measured = 130 / 144 * self.noise.q_std ** 2 / dt ** 2, self.noise.dq_std ** 2
+        return (derivative * var_measured + log.dq[s] * var_derivative) / (var_measured + var_derivative)
 
     @property
     def steps(self) -> int:

@@ -28,7 +28,7 @@ def flag(e) -> str:
 
 
 def table(result: FitResult) -> list[str]:
-    lines = [f"{'parameter':24s} {'default':>9s} {'fitted':>9s} {'95 % interval':>14s}  unit"]
+    lines = [f"{'parameter':24s} {'start':>9s} {'fitted':>9s} {'95 % interval':>14s}  unit"]
     for e in result.estimates:
         unit = UNITS[e.name.split("_", 1)[1] if e.name != "latency" else "latency"]
         lines.append(f"{e.name:24s} {shown(e.name, e.start):9.4g} {shown(e.name, e.value):9.4g} "
@@ -46,7 +46,7 @@ def estimate_entry(e) -> dict:
     unit = "ms" if e.name == "latency" else UNITS[e.name.split("_", 1)[1]]
     interval = shown(e.name, e.interval) if np.isfinite(e.interval) else None
     return {"value": shown(e.name, e.value), "interval95": interval, "unit": unit, "identified": e.identified,
-            "at_bound": e.at_bound, "default": shown(e.name, e.start)}
+            "at_bound": e.at_bound, "start": shown(e.name, e.start)}
 
 
 def profile_of(result: FitResult, log: StandLog, noise) -> dict:

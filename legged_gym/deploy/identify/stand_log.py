@@ -39,6 +39,8 @@ def longest_run(mask: np.ndarray) -> slice:
 
 
 def read_stand_log(path: Path, policy=None) -> StandLog:
+    if not Path(path).is_file():
+        raise ConfigError(f"no run log at {path}: excite_go2.py prints its log's path at the end of a run.")
     log, export_dir = open_run(path, policy)
     excite = np.array([tick.get("mode") == EXCITE_MODE for tick in log.ticks], dtype=bool)
     if not excite.any():
