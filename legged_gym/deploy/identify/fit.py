@@ -129,8 +129,7 @@ class Problem:
     def first_velocity(self, s: int) -> np.ndarray:
         """A chunk's first dq: the measured one and q's five-point derivative, weighted by their noise. A first
         velocity off by the encoders' 0.05 rad/s biases the fit (a lighter rotor forgets it sooner: armature
-        1 % low on 60 s); the derivative is about 3x less noisy, and, unlike a central difference, nearly
-        blind to the jerk (which a central difference turned into 0.1 ms of latency)."""
+        1 % low on 60 s); the derivative is about 3x less noisy, and exact up to q's fourth power in time."""
         log = self.log
         dt = (log.t[s + 2] - log.t[s - 2]) / 4
         derivative = (log.q[s - 2] - 8 * log.q[s - 1] + 8 * log.q[s + 1] - log.q[s + 2]) / (12 * dt)
