@@ -1,7 +1,7 @@
 """The evaluation protocol's rollout and table: fixed commands, a fixed ground, one batch, per-robot figures.
 
-For each terrain, `robots` robots per command for `seconds`, one non-zero command component at a time (all
-commands in one batch). The rough ground is the protocol's own (`PROTOCOL_GROUND`): the task's heightfield in
+For each terrain, each command's robots (`BLOCKS` of `robots`) for `seconds`, one non-zero command component at
+a time (all commands in one batch). The rough ground is the protocol's own (`PROTOCOL_GROUND`): the task's heightfield in
 the graded layout (every slope of its range in even steps, up and down, a fifth of the tiles smooth, as the
 training's mix) from a fixed ground seed, and each command's robots spread over all of its tiles in turn. The
 protocol's seed then draws only the robots (their randomization and where on their tile they start), not the
@@ -50,31 +50,34 @@ class Tracking(Observer):
         return False
 
 
-def rollout(env, policy, robots: int, seconds: float) -> dict:
-    """Per-robot figures for one terrain, each (len(COMMANDS), robots); all commands in one batch."""
-    commands = torch.tensor(COMMANDS, dtype=torch.float32).repeat_interleave(robots, 0)
+def rollout(env, policy, counts, seconds: float) -> dict:
+    """Per-robot figures for one terrain, each a list of one array per command (`counts[i]` robots of command
+    i); all commands in one batch."""
+    commands = torch.repeat_interleave(torch.tensor(COMMANDS, dtype=torch.float32), torch.tensor(counts), 0)
     env.set_fixed_commands(commands)
-    axis = np.argmax(np.abs(np.array(COMMANDS)), 1).repeat(robots)  # the zero command scores vx
+    axis = np.argmax(np.abs(np.array(COMMANDS)), 1).repeat(counts)  # the zero command scores vx
     falls, track = Falls(env), Tracking(commands, axis, seconds)
     run_policy(env, policy, seconds, [falls, track], desc=f"{env.cfg.terrain.mesh_type}, {env.num_envs} robots")
+    split = np.cumsum(counts)[:-1]
 
     def per(x):
-        return np.asarray(x, dtype=np.float64).reshape(len(COMMANDS), robots)
+        return np.split(np.asarray(x, dtype=np.float64), split)
 
     return {"err": per(track.err_sum / max(track.err_n, 1)), "fall": per(falls.detector.fallen),
             "stand": per(track.stand_time), "torque": per(track.torque_sum / track.steps),
-            "limit_ended": per(track.limit_ended), "cell": cells(env, robots)}
+            "limit_ended": per(track.limit_ended), "cell": [cells(t) for t in np.split(spawn_tiles(env), split)]}
 
 
-def cells(env, robots: int) -> np.ndarray:
-    """(len(COMMANDS), robots) labels of what the protocol sets for each robot: its command and its tile (the
-    nearest tile centre to its spawn origin), or its command alone where some tile has a single robot of it."""
+def spawn_tiles(env) -> np.ndarray:
+    """Each robot's tile: the tile centre nearest its spawn origin."""
     centres = np.asarray(env.terrain.tile_centres)
-    origins = env.env_origins.numpy()[:, None, :]
-    tile = np.argmin(((origins - centres[None]) ** 2).sum(-1), 1).reshape(len(COMMANDS), robots)
-    command = np.arange(len(COMMANDS))[:, None].repeat(robots, 1)
-    both = command * len(centres) + tile
-    return both if np.unique(both, return_counts=True)[1].min() >= 2 else command
+    return np.argmin(((env.env_origins.numpy()[:, None, :] - centres[None]) ** 2).sum(-1), 1)
+
+
+def cells(tiles: np.ndarray) -> np.ndarray:
+    """The strata of one command's robots for its interval: their tiles, which the protocol sets, where every
+    tile holds two robots or more (a tile's spread is seen only then); else one stratum."""
+    return tiles if np.unique(tiles, return_counts=True)[1].min() >= 2 else np.zeros_like(tiles)
 
 
 TERRAINS = (("flat", "plane"), ("rough", "heightfield"))
@@ -83,6 +86,14 @@ TERRAINS = (("flat", "plane"), ("rough", "heightfield"))
 # the rough ground, the same for every seed and policy: every slope and surface of the task's terrain, each
 # command's robots on every tile in turn (64 tiles: one robot a tile for each block of 64 robots)
 PROTOCOL_GROUND = ["terrain.layout=graded", "terrain.seed=1", "terrain.spawn=every_tile"]
+# each command's robots in blocks of `robots` (64): more where robots differ most from one another (walking
+# fast, on rough ground most), so that the vx figures' 95 % intervals are within 0.01 m/s (docs/evaluation.md)
+BLOCKS = {"flat": (1, 1, 2, 2, 1, 1, 1, 1), "rough": (1, 2, 4, 6, 1, 1, 1, 1)}
+
+
+def robot_counts(terrain: str, robots: int) -> list[int]:
+    """How many robots run each command on `terrain` ("flat" or "rough")."""
+    return [blocks * robots for blocks in BLOCKS[terrain]]
 
 
 def protocol_overrides(mesh_type: str) -> list[str]:
@@ -91,12 +102,13 @@ def protocol_overrides(mesh_type: str) -> list[str]:
 
 
 def run_protocol(make, robots: int, seconds: float) -> dict:
-    """Both terrains' figures; `make(mesh_type)` returns (env, policy) with robots x len(COMMANDS) envs."""
+    """Both terrains' figures; `make(mesh_type, num_envs)` returns (env, policy)."""
     results = {}
     for i, (name, terrain) in enumerate(TERRAINS, 1):
         start = time.perf_counter()
-        env, policy = make(terrain)
-        results[name] = rollout(env, policy, robots, seconds)
+        counts = robot_counts(name, robots)
+        env, policy = make(terrain, sum(counts))
+        results[name] = rollout(env, policy, counts, seconds)
         print(f"[{i}/{len(TERRAINS)}] {name}: {env.num_envs} robots x {seconds:g} s in "
               f"{time.perf_counter() - start:.0f} s", flush=True)
     return results
@@ -105,13 +117,14 @@ def run_protocol(make, robots: int, seconds: float) -> dict:
 def report(results: dict) -> str:
     """The per-command table (each figure the mean over that command's robots; `+-` the 95 % half-width of
     its tracking error), then the five figures' intervals, then their machine-readable line."""
-    lines = [f"{'terrain':8}{'command (vx, vy, yaw)':>24}{'err':>8}{'+-':>7}{'falls':>8}{'stand s':>9}{'|tau|':>8}"
-             f"{'limit ends':>11}"]
+    lines = [f"{'terrain':8}{'command (vx, vy, yaw)':>24}{'robots':>7}{'err':>8}{'+-':>7}{'falls':>8}{'stand s':>9}"
+             f"{'|tau|':>8}{'limit ends':>11}"]
     for terrain, r in results.items():
         for i, c in enumerate(COMMANDS):
-            lines.append(f"{terrain:8}{str(tuple(float(x) for x in c)):>24}{r['err'][i].mean():>8.3f}"
-                         f"{half_width_95(r['err'][i], r['cell'][i]):>7.3f}{r['fall'][i].mean():>8.3f}{r['stand'][i].mean():>9.2f}"
-                         f"{r['torque'][i].mean():>8.2f}{r['limit_ended'][i].mean():>11.3f}")
+            lines.append(f"{terrain:8}{str(tuple(float(x) for x in c)):>24}{len(r['err'][i]):>7}"
+                         f"{r['err'][i].mean():>8.3f}{half_width_95(r['err'][i], r['cell'][i]):>7.3f}"
+                         f"{r['fall'][i].mean():>8.3f}{r['stand'][i].mean():>9.2f}{r['torque'][i].mean():>8.2f}"
+                         f"{r['limit_ended'][i].mean():>11.3f}")
     lines += [interval_line(results), eval_line(results)]
     return "\n".join(lines)
 
@@ -128,16 +141,16 @@ def eval_line(results: dict) -> str:
 def interval_line(results: dict) -> str:
     """The five figures' 95 % half-widths over robots, in the eval line's format: `figure +- this`."""
     h = intervals(results)
-    robots = sum(r["err"].size for r in results.values())
+    robots = sum(len(e) for r in results.values() for e in r["err"])
     return ("ci95: " + " ".join(f"{key}={h[key]:{fmt}}" for key, fmt in FORMATS.items())
             + f" (+- over {robots} robots)")
 
 
 def pooled_over_seeds(runs: list) -> dict:
     """One protocol result of every robot of `runs` (one result per seed, each with as many robots): every
-    figure is a mean over robots, so `summary` of this is the mean of the runs' summaries."""
-    return {terrain: {key: np.concatenate([run[terrain][key] for run in runs], axis=1) for key in runs[0][terrain]}
-            for terrain in runs[0]}
+    figure is a mean of per-command means, so `summary` of this is the mean of the runs' summaries."""
+    return {terrain: {key: [np.concatenate([run[terrain][key][i] for run in runs]) for i in range(len(COMMANDS))]
+                      for key in runs[0][terrain]} for terrain in runs[0]}
 
 
 def seed_spread(seeds: list, runs: list) -> str:
@@ -148,24 +161,28 @@ def seed_spread(seeds: list, runs: list) -> str:
     return f"over seeds {','.join(map(str, seeds))}: {ranges}"
 
 
-def figure_samples(results: dict) -> dict:
-    """The five figures the bars judge as (per-robot samples, their cells): vx error on each terrain (the four
-    vx commands), falls and stand-up over everything, yaw error over the two yaw commands on both terrains."""
-    def on(terrains, key, idx):
-        offset = {t: i * 10 ** 6 for i, t in enumerate(results)}  # a terrain's cells are its own
-        return (np.concatenate([results[t][key][idx].ravel() for t in terrains]),
-                np.concatenate([results[t]["cell"][idx].ravel() + offset[t] for t in terrains]))
+def figure_commands(results: dict) -> dict:
+    """The five figures the bars judge as the (terrain, command index) pairs they average, a command's figure
+    the mean over its robots: vx error on each terrain (the four vx commands), falls and stand-up over
+    everything, yaw error over the two yaw commands on both terrains."""
+    def on(terrains, key, commands):
+        return [(key, t, i) for t in terrains for i in commands]
 
-    return {"flat_vx_err": on(["flat"], "err", slice(0, 4)), "rough_vx_err": on(["rough"], "err", slice(0, 4)),
-            "fall_rate": on(results, "fall", slice(None)), "stand_up_s": on(results, "stand", slice(None)),
-            "yaw_err": on(results, "err", slice(6, 8))}
+    every = range(len(COMMANDS))
+    return {"flat_vx_err": on(["flat"], "err", range(4)), "rough_vx_err": on(["rough"], "err", range(4)),
+            "fall_rate": on(results, "fall", every), "stand_up_s": on(results, "stand", every),
+            "yaw_err": on(results, "err", (6, 7))}
 
 
 def summary(results: dict) -> dict:
-    """The five figures: each the mean of its robots' samples."""
-    return {key: float(samples.mean()) for key, (samples, _) in figure_samples(results).items()}
+    """The five figures: each the mean of its commands' means over their robots."""
+    return {figure: float(np.mean([results[t][key][i].mean() for key, t, i in parts]))
+            for figure, parts in figure_commands(results).items()}
 
 
 def intervals(results: dict) -> dict:
-    """The half-width of each figure's 95 % interval over its robots, within the cells the protocol sets."""
-    return {key: half_width_95(samples, strata) for key, (samples, strata) in figure_samples(results).items()}
+    """The half-width of each figure's 95 % interval: its commands' robots are independent samples, so the
+    variances of their means add."""
+    return {figure: float(np.sqrt(sum(half_width_95(results[t][key][i], results[t]["cell"][i]) ** 2
+                                      for key, t, i in parts)) / len(parts))
+            for figure, parts in figure_commands(results).items()}

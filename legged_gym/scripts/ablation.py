@@ -23,7 +23,7 @@ from pathlib import Path
 from legged_gym.evaluation import ablation, figures
 from legged_gym.evaluation.curves import has_events, plot, read_scalars
 from legged_gym.evaluation.policies import EnvSettings, PolicySource, load_exported
-from legged_gym.evaluation.protocol import COMMANDS, protocol_overrides, run_protocol
+from legged_gym.evaluation.protocol import protocol_overrides, run_protocol
 from legged_gym.evaluation.robustness import run_scenario
 from legged_gym.evaluation.ablation_report import CURVE_PANELS, walk_tables, write_report
 from legged_gym.evaluation.scenarios import PAPER_SCENARIOS, SCENARIOS
@@ -90,7 +90,7 @@ def measure(args, label: str, export: Path) -> dict:
     print(f"{label}: speed test and gait ({time.perf_counter() - start:.0f} s)", flush=True)
     if args.protocol_robots > 0:
         out["protocol"] = run_protocol(
-            lambda terrain: make(args.protocol_robots * len(COMMANDS), protocol_overrides(terrain)),
+            lambda terrain, num_envs: make(num_envs, protocol_overrides(terrain)),
             args.protocol_robots, 10.0)
     if args.trials > 0:
         out["robustness"] = {name: run_scenario(SCENARIOS[name](), make, args.trials, args.seed)

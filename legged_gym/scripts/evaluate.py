@@ -1,16 +1,23 @@
-"""Evaluation protocol: fixed seed, full capacity, estimated velocity, robots starting lying flat.
+"""Evaluation protocol: full capacity, estimated velocity, robots starting lying flat, a fixed rough ground.
 
     python legged_gym/scripts/evaluate.py --task=go2_sata [--load_run RUN | --policy <exported dir> | --pretrained]
 
-For flat ground and the task's rough terrain, 64 robots per command for 10 s,
-commands one non-zero component at a time: vx in {0, 0.5, 1, 1.5} m/s, vy in
-{-0.3, 0.3} m/s, yaw in {-1, 1} rad/s (all commands run at once, 64 robots
-each). Per command and terrain: mean tracking error of the commanded component
-over the last 8 s, fall rate (flipped, or base below 0.12 m for 1 s after
+On flat ground and on the protocol's rough ground (the task's terrain in the
+graded layout: every slope up and down, a fifth of the tiles smooth, the same
+for every seed), commands one non-zero component at a time for 10 s: vx in {0,
+0.5, 1, 1.5} m/s, vy in {-0.3, 0.3} m/s, yaw in {-1, 1} rad/s, all at once, each
+command's robots on every one of the 64 tiles in turn; the fast commands get more
+robots (1 to 6 blocks of --robots, 64: 1,728 robots in all). Per command and
+terrain: mean tracking error of the commanded component over the last 8 s and
+its 95 % interval (`+-`), fall rate (flipped, or base below 0.12 m for 1 s after
 standing), time to stand up (base above 0.2 m; 10 s if never), mean |torque|, and
-the share of robots whose episode the joint-limit termination ended (`limit ends`;
-the robot lies down and stands up again, which its tracking error then counts).
-The last line is machine-readable; vx_err averages the four vx commands.
+the share of robots whose episode the joint-limit termination ended (`limit
+ends`). Then the five figures' 95 % half-widths over robots (`ci95:`) and the
+machine-readable last line (`eval:`); vx_err averages the four vx commands.
+The seed (default 1) draws only the robots: their randomization and where on
+their tile they start. `--seeds 1,2,3` runs the protocol once per seed, prints
+each seed's last line, the range of each figure over them, and the table and
+last line over all their robots.
 `--true_velocity` (checkpoints only) feeds the actor the simulator's velocity
 instead of its estimate: a diagnosis of actor against estimator, not the protocol.
 `--latency_ms X` runs the protocol with every robot's torque (or PD target)
@@ -19,12 +26,7 @@ the 5 ms substep; default 0, as in training without latency); `--nominal` on the
 export's nominal robot (no added mass, friction 1, no pushes) instead of the
 randomized ones. The last line keeps its format under both. `--record` (checkpoints
 only) appends the five figures to the run's evaluations.csv, which plot_curves.py
-draws over iterations (`Eval/rough_vx_err`, ...). The protocol's seed is 1; the
-seed draws the rough terrain, where on it the robots start and the randomized
-robots, and moves rough ground's figure by a few hundredths of a m/s (see
-docs/deploy.md#evaluation-protocol). `--seeds 1,2,3` runs the protocol once per seed, prints
-each seed's last line, the range of each figure over them, and the table and
-last line averaged over them.
+draws over iterations (`Eval/rough_vx_err`, ...). See docs/evaluation.md.
 """
 
 import sys
@@ -33,7 +35,7 @@ from pathlib import Path
 from legged_gym.evaluation import records
 from legged_gym.evaluation.conditions import NOMINAL, latency_overrides
 from legged_gym.evaluation.policies import EnvSettings, PolicySource, add_policy_args, load
-from legged_gym.evaluation.protocol import (COMMANDS, eval_line, pooled_over_seeds, protocol_overrides, report,
+from legged_gym.evaluation.protocol import (eval_line, pooled_over_seeds, protocol_overrides, report,
                                             run_protocol, seed_spread, summary)
 from legged_gym.utils.machine import cpu_model
 from legged_gym.utils.runs import LOG_ROOT, checkpoints
@@ -41,8 +43,8 @@ from legged_gym.utils import cli
 from legged_gym.utils.errors import ConfigError
 
 
-def make(args, source: PolicySource, terrain: str, loaded: list, seed: int):
-    settings = EnvSettings.from_args(args, num_envs=args.robots * len(COMMANDS), seed=seed)
+def make(args, source: PolicySource, terrain: str, num_envs: int, loaded: list, seed: int):
+    settings = EnvSettings.from_args(args, num_envs=num_envs, seed=seed)
     overrides = protocol_overrides(terrain) + latency_overrides(args.latency_ms) + (NOMINAL if args.nominal else [])
     env, policy, path = load(source, settings, overrides, "simulator" if args.true_velocity else "estimate")
     loaded.append(Path(path))
@@ -61,7 +63,7 @@ def main(argv=None) -> int:
     p = cli.parser(__doc__.split("\n")[0])
     add_policy_args(p)
     p.add_argument("--log_root", default=str(LOG_ROOT))
-    p.add_argument("--robots", type=int, default=64, help="robots per command (protocol: 64)")
+    p.add_argument("--robots", type=int, default=64, help="robots in a block: each command runs 1 to 6 blocks (protocol: 64, one a tile)")
     p.add_argument("--seconds", type=float, default=10.0, help="seconds per command (protocol: 10)")
     p.add_argument("--true_velocity", action="store_true",
                    help="the actor sees the simulator's velocity, not its estimate (diagnosis, checkpoints only)")
@@ -80,7 +82,7 @@ def main(argv=None) -> int:
                               "not --policy or --pretrained.")
         runs = []
         for seed in seeds:
-            runs.append(run_protocol(lambda terrain: make(args, source, terrain, loaded, seed), args.robots,
+            runs.append(run_protocol(lambda terrain, n: make(args, source, terrain, n, loaded, seed), args.robots,
                                      args.seconds))
             if len(seeds) > 1:
                 print(f"seed {seed}: {eval_line(runs[-1])}", flush=True)

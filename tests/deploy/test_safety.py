@@ -49,7 +49,7 @@ def test_a_joint_a_little_past_its_mechanical_stop_is_tolerated():
 def test_a_joint_past_its_trained_range_warns_once_and_keeps_torque_mode():
     safety = SafetyLayer(SafetyCfg(joint_margin=0.2), SPEC)
     assert safety.check(reading(q=(-1.5, 1.6)), 0.0, 1.0) is None and not safety.warnings  # inside the margin
-    assert safety.check(reading(q=(-1.5, 1.75)), 0.0, 1.5) is None  # the stand-up swing of issue 38: 1.70-1.73 rad
+    assert safety.check(reading(q=(-1.5, 1.75)), 0.0, 1.5) is None  # the stand-up swings a thigh to 1.70-1.73 rad
     assert safety.check(reading(q=(-1.5, 1.9)), 0.0, 2.0) is None
     assert safety.warnings == [(1.5, "joint FL_thigh_joint at 1.75 rad, past its trained range [-0.20, 1.70] "
                                      "(margin included)")]

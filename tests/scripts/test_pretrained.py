@@ -97,7 +97,7 @@ def test_evaluate_under_latency_and_on_the_nominal_robot_keeps_its_last_line(cap
     run_protocol = evaluate.run_protocol
 
     def recording(make, robots, seconds):
-        return run_protocol(lambda terrain: built.append(make(terrain)) or built[-1], robots, seconds)
+        return run_protocol(lambda terrain, n: built.append(make(terrain, n)) or built[-1], robots, seconds)
     monkeypatch.setattr(evaluate, "run_protocol", recording)
     argv = ["--pretrained", "--robots", "1", "--seconds", "0.2", "--sim_threads", "1"]
     assert evaluate.main([*argv, "--latency_ms", "20", "--nominal"]) == 0
@@ -115,8 +115,8 @@ def test_evaluate_over_seeds_prints_each_seed_and_their_mean_last(capsys, monkey
     run_protocol = evaluate.run_protocol
 
     def recording(make, robots, seconds):
-        def make_and_note(terrain):
-            env, policy = make(terrain)
+        def make_and_note(terrain, num_envs):
+            env, policy = make(terrain, num_envs)
             seeds.append(env.cfg.env.seed)
             return env, policy
         return run_protocol(make_and_note, robots, seconds)
