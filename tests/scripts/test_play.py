@@ -139,8 +139,8 @@ def test_evaluate_prints_the_protocol_line_for_an_export(log_root, capsys):
     capsys.readouterr()
     assert evaluate.main(["--policy", str(export_dir), "--robots", "1", "--seconds", "0.5", "--sim_threads", "1"]) == 0
     out = capsys.readouterr().out.strip().splitlines()
-    assert out[0].startswith("[1/2] flat: 8 robots") and out[1].startswith("[2/2] rough: 8 robots")  # progress
-    assert len(out) == 2 + 1 + 16 + 1
+    assert out[0].startswith("[1/2] flat: 10 robots") and out[1].startswith("[2/2] rough: 17 robots")  # progress
+    assert len(out) == 2 + 1 + 16 + 2  # the table's header and rows, the intervals, the eval line
     assert out[-1].startswith("eval: flat_vx_err=") and "yaw_err=" in out[-1]
 
 
