@@ -272,8 +272,8 @@ def test_plot_run_draws_a_rehearsals_log(remote_drive, tmp_path):
     assert (tmp_path / "run.png").stat().st_size > 20_000
 
 
-SATA_POLICIES = ["go2_sata", "go2_sata_turning", "go2_sata_fast", "go2_sata_fast_turning", "go2_sata_no_biomech",
-                 "go2_sata_no_growth", "go2_sata_1000", "go2_sata_robot", "go2_sata_robot_sent"]
+SATA_POLICIES = ["go2_sata", "go2_sata_fast", "go2_sata_no_biomech", "go2_sata_no_growth", "go2_sata_1000",
+                 "go2_sata_robot"]
 
 
 @pytest.mark.parametrize("task", SATA_POLICIES)

@@ -179,7 +179,7 @@ def test_all_writes_the_report_and_its_figures(tmp_path, monkeypatch):
     monkeypatch.setattr(suite, "SCENARIOS", {name: quick(cls) for name, cls in SCENARIOS.items()})
     assert robustness.main(argv) == 0
     text = report.read_text()
-    assert "| go2_sata |" in text and "| go2_sata_turning |" in text and "solver: NEWTON" in text
+    assert "| go2_sata |" in text and "| go2_position |" in text and "solver: NEWTON" in text
     for figure in ("robustness_single_leg_failure.png", "robustness_side_push.png"):
         assert (tmp_path / figure).stat().st_size > 5_000 and figure in text
 

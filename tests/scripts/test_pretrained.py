@@ -12,9 +12,8 @@ from legged_gym.utils import runs
 from legged_gym.utils.runs import PRETRAINED_ROOT
 
 
-@pytest.mark.parametrize("task", ["go2_sata", "go2_sata_turning", "go2_sata_fast", "go2_sata_fast_turning",
-                                  "go2_sata_no_biomech", "go2_sata_no_growth", "go2_sata_1000", "go2_sata_robot",
-                                  "go2_sata_robot_scratch", "go2_sata_robot_sent"])
+@pytest.mark.parametrize("task", ["go2_sata", "go2_sata_fast", "go2_sata_no_biomech", "go2_sata_no_growth",
+                                  "go2_sata_1000", "go2_sata_robot", "go2_position"])
 def test_shipped_export_is_complete_and_small(task):
     folder = PRETRAINED_ROOT / task
     for name in ("policy.pt", "policy.onnx", "deploy.json", "scene.xml", "README.md"):
@@ -51,9 +50,8 @@ def test_shipped_policy_stands_up_and_walks_forward_at_1_mps():
     assert summary.figures(skip_s=2.0)["vel"][0] > 0.5  # loose: the command is 1.0 m/s
 
 
-@pytest.mark.parametrize("task", ["go2_sata_turning", "go2_sata_fast_turning"])
-def test_shipped_turning_policy_stands_up_and_turns_in_place_at_1_radps(task):
-    env, summary = play_shipped(8, task=task, command="0,0,1.0")
+def test_the_shipped_robot_policy_stands_up_and_turns_in_place_at_1_radps():
+    env, summary = play_shipped(8, task="go2_sata_robot", command="0,0,1.0")
     assert (env.base_height.numpy() > STAND_HEIGHT).mean() >= 0.75
     assert summary.figures(skip_s=2.0)["vel"][2] > 0.5  # loose: the command is 1 rad/s
 
