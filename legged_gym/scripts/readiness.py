@@ -60,7 +60,7 @@ def report(export_dir: Path, cells, stopwatch: Stopwatch) -> str:
     elif not failing:
         lines.append(f"Not ready: no cell up to {REQUIRED_MS} ms, where the requirement lies.")
     else:
-        lines.append(f"Not ready: {len(failing)} cells up to {REQUIRED_MS} ms fail: "
+        lines.append(f"Not ready: {len(failing)} cell{'s' * (len(failing) > 1)} up to {REQUIRED_MS} ms fail: "
                      + "; ".join(f"{c.world} {c.latency_ms:g} ms {command_label(c.command)}" for c in failing))
     return "\n".join([*lines, "", stopwatch.line(len(cells))])
 
