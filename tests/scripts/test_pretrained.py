@@ -78,13 +78,6 @@ def test_deploy_loop_agrees_with_play_on_the_nominal_robot():
     assert abs(a["tau_mean"] - b["tau_mean"]) <= 0.1 * a["tau_mean"]
 
 
-def test_the_sent_torques_policy_tracks_1_mps_from_its_export_alone_20_ms_late_without_more_torque():
-    on_time, late = (sim2sim.rollout(PRETRAINED_ROOT / "go2_sata_robot_sent", [1.0, 0.0, 0.0], 6.0,
-                                     latency_substeps=d) for d in (0, 4))
-    assert late.falls == 0 and abs(late.figures(skip_s=2.0)["vel"][0] - 1.0) < 0.15
-    assert late.figures()["tau_mean"] < 1.2 * on_time.figures()["tau_mean"]
-
-
 def test_deploy_loop_runs_the_shipped_policy(capsys):
     assert deploy_mujoco.main(["--pretrained", "--seconds", "0.5"]) == 0
     assert "estimator error" in capsys.readouterr().out

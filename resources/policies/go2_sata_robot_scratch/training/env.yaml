@@ -31,7 +31,7 @@ terrain:
   - 3.0
   ceiling_friction: 0.1
 asset:
-  file: /work/main/resources/robots/go2/go2.xml
+  file: "{LEGGED_GYM_ROOT_DIR}/resources/robots/go2/go2.xml"
   base_body: base
   hip_range:
   - -1.0472
