@@ -23,6 +23,8 @@ from legged_gym.metrics.intervals import half_width_95
 
 COMMANDS = [(0.0, 0, 0), (0.5, 0, 0), (1.0, 0, 0), (1.5, 0, 0), (0, -0.3, 0), (0, 0.3, 0), (0, 0, -1.0), (0, 0, 1.0)]
 SCORED_FRACTION = 0.8  # tracking is scored over the last 8 s of 10
+# the five figures the bars judge, in the order and precision the eval line prints them
+FORMATS = {"flat_vx_err": ".3f", "rough_vx_err": ".3f", "fall_rate": ".3f", "stand_up_s": ".2f", "yaw_err": ".3f"}
 
 
 class Tracking(Observer):
@@ -127,9 +129,6 @@ def report(results: dict) -> str:
                          f"{r['limit_ended'][i].mean():>11.3f}")
     lines += [interval_line(results), eval_line(results)]
     return "\n".join(lines)
-
-
-FORMATS = {"flat_vx_err": ".3f", "rough_vx_err": ".3f", "fall_rate": ".3f", "stand_up_s": ".2f", "yaw_err": ".3f"}
 
 
 def eval_line(results: dict) -> str:
