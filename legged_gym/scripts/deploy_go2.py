@@ -50,18 +50,15 @@ from legged_gym.deploy.robot_loop import (REALTIME_SWITCH_S, RUN_LOG_DIR, SCRIPT
 from legged_gym.deploy.run_log import RunLogWriter, run_metadata
 from legged_gym.deploy.safety import SafetyCfg, SafetyLayer
 from legged_gym.deploy.unitree import Go2Link, import_sdk, release_sport_mode
+from legged_gym.utils import cli
 from legged_gym.utils.cli import parse_command
 from legged_gym.utils.errors import ConfigError
-from legged_gym.utils.runs import ROBOT_POLICY, pretrained_policy_dir
 
 
 def parse_args(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    source = p.add_mutually_exclusive_group(required=True)
-    source.add_argument("--policy", help="an exported policy folder (with deploy.json)")
-    source.add_argument("--pretrained", metavar="TASK", nargs="?", const=ROBOT_POLICY,
-                        help=f"the policy shipped for TASK in resources/policies/ (default {ROBOT_POLICY}, trained "
-                             "for a real Go2's actuation latency)")
+    cli.add_export_source(p, "an exported policy folder (with deploy.json)",
+                          default_help=", trained for a real Go2's actuation latency")
     p.add_argument("--net", required=True, help="network interface to the robot (lo: go2_dds_sim.py)")
     p.add_argument("--domain", type=int, default=0, help="DDS domain id (default 0, the robot's)")
     p.add_argument("--command", type=parse_command, default=None,
@@ -100,7 +97,7 @@ def main(argv=None) -> int:
     sys.setswitchinterval(REALTIME_SWITCH_S)
     log = None
     try:
-        export_dir = pretrained_policy_dir(args.pretrained) if args.pretrained else Path(args.policy)
+        export_dir = cli.export_dir(args)
         controller = Controller(export_dir)
         safety = SafetyLayer(SafetyCfg(stale_s=args.stale_ms / 1e3, mechanical_margin=args.mechanical_margin,
                                        joint_margin=args.joint_margin, max_tilt_deg=args.max_tilt_deg,

@@ -19,22 +19,19 @@ runs it on the Go2 as built (mechanical stops, Unitree's joints and feet).
 import argparse
 import os
 import sys
-from pathlib import Path
 
 from legged_gym.deploy.remote import KEYBOARD_HELP
 from legged_gym.deploy.sim2sim import WORLDS, rollout
+from legged_gym.utils import cli
 from legged_gym.utils.cli import parse_command
 from legged_gym.utils.errors import ConfigError
-from legged_gym.utils.runs import pretrained_policy_dir
 
 
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    source = p.add_mutually_exclusive_group(required=True)
-    source.add_argument("--policy", help="an exported policy folder (with deploy.json)")
-    source.add_argument("--pretrained", metavar="TASK", nargs="?", const="go2_sata",
-                        help="the policy shipped for TASK in resources/policies/ (default go2_sata, the paper's, as in "
-                             "play.py and evaluate.py; deploy_go2.py's default is go2_sata_robot)")
+    cli.add_export_source(p, "an exported policy folder (with deploy.json)",
+                          default="go2_sata",
+                          default_help=", the paper's, as in play.py and evaluate.py; deploy_go2.py's default is go2_sata_robot")
     p.add_argument("--command", type=parse_command, default=[1.0, 0.0, 0.0], help="vx,vy,yaw (default 1,0,0)")
     p.add_argument("--seconds", type=float, default=10.0)
     p.add_argument("--latency_substeps", type=int, default=0,
@@ -47,7 +44,7 @@ def main(argv=None) -> int:
     try:
         if args.viewer and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
             raise ConfigError("--viewer needs a display (DISPLAY is not set); run without it for the table.")
-        export_dir = pretrained_policy_dir(args.pretrained) if args.pretrained else Path(args.policy)
+        export_dir = cli.export_dir(args)
         summary = rollout(export_dir, args.command, args.seconds, args.latency_substeps, args.world, args.viewer)
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)

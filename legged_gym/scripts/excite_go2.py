@@ -29,8 +29,9 @@ from legged_gym.deploy.run_log import RunLogWriter, run_metadata
 from legged_gym.deploy.safety import SafetyCfg, SafetyLayer
 from legged_gym.deploy.spec import load_spec
 from legged_gym.deploy.unitree import Go2Link, import_sdk, release_sport_mode
+from legged_gym.utils import cli
 from legged_gym.utils.errors import ConfigError
-from legged_gym.utils.runs import LOG_ROOT, ROBOT_POLICY, pretrained_policy_dir
+from legged_gym.utils.runs import LOG_ROOT
 
 CHECKLIST = ("the robot hangs on its stand by the body, every foot free; nothing and nobody within reach of "
              "the legs; the remote in hand (L2+B: damping)")
@@ -38,10 +39,7 @@ CHECKLIST = ("the robot hangs on its stand by the body, every foot free; nothing
 
 def parse_args(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    source = p.add_mutually_exclusive_group(required=True)
-    source.add_argument("--policy", help="an exported policy folder (its deploy.json and scene.xml)")
-    source.add_argument("--pretrained", metavar="TASK", nargs="?", const=ROBOT_POLICY,
-                        help=f"the export shipped for TASK in resources/policies/ (default {ROBOT_POLICY})")
+    cli.add_export_source(p, "an exported policy folder (its deploy.json and scene.xml)")
     p.add_argument("--net", required=True, help="network interface to the robot (lo: a stand-in)")
     p.add_argument("--domain", type=int, default=0, help="DDS domain id (default 0, the robot's)")
     p.add_argument("--seconds", type=float, default=MAX_SECONDS, help=f"how long (at most {MAX_SECONDS:g})")
@@ -74,7 +72,7 @@ def main(argv=None) -> int:
         return 1
     log = None
     try:
-        export_dir = pretrained_policy_dir(args.pretrained) if args.pretrained else Path(args.policy)
+        export_dir = cli.export_dir(args)
         spec = load_spec(export_dir)
         cfg = ExcitationCfg(seconds=args.seconds, seed=args.seed, max_foot_force=args.max_foot_force)
         excitation, safety = Excitation(cfg, spec), SafetyLayer(SafetyCfg(), spec)

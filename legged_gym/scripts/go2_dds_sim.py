@@ -31,24 +31,20 @@ import signal
 import sys
 import threading
 import time
-from pathlib import Path
 
 from legged_gym.deploy.dds_sim import FAULTS, DDSStandIn
 from legged_gym.deploy.remote import KEYBOARD_HELP, Keyboard
 from legged_gym.deploy.robot_loop import REALTIME_SWITCH_S
 from legged_gym.deploy.sim2sim import WORLDS
 from legged_gym.deploy.unitree import import_sdk
+from legged_gym.utils import cli
 from legged_gym.utils.cli import parse_command
 from legged_gym.utils.errors import ConfigError
-from legged_gym.utils.runs import ROBOT_POLICY, pretrained_policy_dir
 
 
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    source = p.add_mutually_exclusive_group(required=True)
-    source.add_argument("--policy", help="an exported policy folder: its scene.xml and start keyframe")
-    source.add_argument("--pretrained", metavar="TASK", nargs="?", const=ROBOT_POLICY,
-                        help=f"the policy shipped for TASK in resources/policies/ (default {ROBOT_POLICY})")
+    cli.add_export_source(p, "an exported policy folder: its scene.xml and start keyframe")
     p.add_argument("--domain", type=int, default=0, help="DDS domain id (default 0)")
     p.add_argument("--seconds", type=float, default=60.0, help="how long to run (simulated seconds in lockstep)")
     p.add_argument("--command", type=parse_command, default=[0.0, 0.0, 0.0],
@@ -74,7 +70,7 @@ def main(argv=None) -> int:
         p.error("--latency_ms is a delay: give 0 or more")
     sys.setswitchinterval(REALTIME_SWITCH_S)
     try:
-        export_dir = pretrained_policy_dir(args.pretrained) if args.pretrained else Path(args.policy)
+        export_dir = cli.export_dir(args)
         keyboard = Keyboard() if args.keyboard else None
         sim = DDSStandIn(import_sdk(), export_dir, args.command, args.domain, args.fault, args.fault_at,
                          lying=args.start == "lying", settle_s=args.settle_s, lockstep=args.lockstep,

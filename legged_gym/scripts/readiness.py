@@ -22,17 +22,14 @@ from pathlib import Path
 from legged_gym.deploy.readiness import (COMMANDS, LATENCIES_MS, REQUIRED_MS, SECONDS, Stopwatch, command_label,
                                          last_line, matrix, table, verdict)
 from legged_gym.deploy.unitree_sim import unitree_scene
+from legged_gym.utils import cli
 from legged_gym.utils.cli import parse_command
 from legged_gym.utils.errors import ConfigError
-from legged_gym.utils.runs import ROBOT_POLICY, pretrained_policy_dir
 
 
 def parse_args(argv=None):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    source = p.add_mutually_exclusive_group(required=True)
-    source.add_argument("--policy", help="an exported policy folder (with deploy.json)")
-    source.add_argument("--pretrained", metavar="TASK", nargs="?", const=ROBOT_POLICY,
-                        help=f"the policy shipped for TASK in resources/policies/ (default {ROBOT_POLICY})")
+    cli.add_export_source(p, "an exported policy folder (with deploy.json)")
     p.add_argument("--unitree_mujoco", type=Path, default=None,
                    help="a unitreerobotics/unitree_mujoco checkout: its simulator as a second world")
     p.add_argument("--no_stand_in", action="store_true", help="Unitree's simulator only, not go2_dds_sim.py's world")
@@ -68,7 +65,7 @@ def report(export_dir: Path, cells, stopwatch: Stopwatch) -> str:
 def main(argv=None) -> int:
     args = parse_args(argv)
     try:
-        export_dir = pretrained_policy_dir(args.pretrained) if args.pretrained else Path(args.policy)
+        export_dir = cli.export_dir(args)
         if not (export_dir / "deploy.json").is_file():
             raise ConfigError(f"{export_dir} has no deploy.json: give an exported policy folder (play.py exports one).")
         if args.unitree_mujoco is not None:

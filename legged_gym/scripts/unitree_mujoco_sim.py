@@ -31,17 +31,15 @@ from pathlib import Path
 from legged_gym.deploy.robot_loop import REALTIME_SWITCH_S
 from legged_gym.deploy.unitree import import_sdk
 from legged_gym.deploy.unitree_sim import UnitreeStandIn
+from legged_gym.utils import cli
 from legged_gym.utils.cli import parse_command
 from legged_gym.utils.errors import ConfigError
-from legged_gym.utils.runs import ROBOT_POLICY, pretrained_policy_dir
 
 
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--unitree_mujoco", type=Path, required=True, help="your unitree_mujoco checkout")
-    source = p.add_mutually_exclusive_group(required=True)
-    source.add_argument("--policy", help="an exported policy folder: its default (lying) pose")
-    source.add_argument("--pretrained", metavar="TASK", nargs="?", const=ROBOT_POLICY)
+    cli.add_export_source(p, "an exported policy folder: its default (lying) pose")
     p.add_argument("--domain", type=int, default=1, help="DDS domain id (default 1, unitree_mujoco's)")
     p.add_argument("--seconds", type=float, default=60.0, help="how long to run (simulated seconds in lockstep)")
     p.add_argument("--lockstep", action="store_true",
@@ -55,7 +53,7 @@ def main(argv=None) -> int:
         p.error("--latency_ms is a delay: give 0 or more")
     sys.setswitchinterval(REALTIME_SWITCH_S)
     try:
-        export_dir = pretrained_policy_dir(args.pretrained) if args.pretrained else Path(args.policy)
+        export_dir = cli.export_dir(args)
         sim = UnitreeStandIn(import_sdk(), args.unitree_mujoco, export_dir, args.domain, args.lockstep,
                              args.latency_ms)
     except ConfigError as err:

@@ -2,8 +2,11 @@
 
 import argparse
 
+from pathlib import Path
+
 from legged_gym.utils.config import apply_overrides
 from legged_gym.utils.errors import ConfigError
+from legged_gym.utils.runs import ROBOT_POLICY, pretrained_policy_dir
 from legged_gym.utils.task_registry import task_registry
 
 
@@ -69,3 +72,18 @@ def parse_command(text: str) -> list[float]:
     if len(values) != 3:
         raise argparse.ArgumentTypeError(f"--command must be vx,vy,yaw (three numbers), got '{text}'")
     return values
+
+
+def add_export_source(p: argparse.ArgumentParser, policy_help: str = "an exported policy folder (with deploy.json)",
+                      default: str = ROBOT_POLICY, default_help: str = "") -> None:
+    """--policy <export folder> or --pretrained [TASK], one of them required, as the robot-side scripts take."""
+    source = p.add_mutually_exclusive_group(required=True)
+    source.add_argument("--policy", help=policy_help)
+    source.add_argument("--pretrained", metavar="TASK", nargs="?", const=default,
+                        help=f"the policy shipped for TASK in resources/policies/ (default {default}{default_help})")
+
+
+def export_dir(args) -> Path:
+    """The export folder `add_export_source`'s arguments name (ConfigError for a task with none shipped)."""
+    return pretrained_policy_dir(args.pretrained) if args.pretrained else Path(args.policy)
+

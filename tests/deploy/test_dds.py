@@ -21,30 +21,12 @@ from legged_gym.deploy.replay import log_series, side_figures, simulate
 from legged_gym.deploy.run_log import FLUSH_S, read_run_log
 from legged_gym.deploy.safety import SafetyCfg
 from legged_gym.deploy.spec import load_spec
-from legged_gym.deploy.unitree import import_sdk, lowcmd_crc, sdk_motor_index
+from legged_gym.deploy.unitree import lowcmd_crc, sdk_motor_index
 from legged_gym.robots import go2
-from legged_gym.utils.errors import ConfigError
 from legged_gym.utils.runs import pretrained_policy_dir
 
 POLICY = pretrained_policy_dir("go2_sata_robot")  # the policy for a real Go2
 LATENCY_SENSITIVE = pretrained_policy_dir("go2_sata")  # one substep of latency moves its torque out of the band
-
-
-@pytest.fixture(scope="module")
-def sdk():
-    try:
-        return import_sdk()
-    except ConfigError as err:
-        pytest.skip(str(err).split(". Install")[0])
-
-
-@pytest.fixture(scope="module")
-def dds(sdk):
-    probe = subprocess.run([sys.executable, "-c", "from legged_gym.deploy.unitree import import_sdk; "
-                            "import_sdk().channel.ChannelFactoryInitialize(0, 'lo')"],
-                           capture_output=True, text=True, timeout=60)
-    if probe.returncode != 0:
-        pytest.skip(f"DDS cannot start on lo: {(probe.stderr.strip().splitlines() or ['?'])[-1]}")
 
 
 def damping_commands(run) -> int:

@@ -103,15 +103,6 @@ def test_the_fit_recovers_the_latency_and_predicts_the_held_out_seconds(syntheti
     assert synthetic_fit.residuals.ratio <= 0.5 and synthetic_fit.residuals.dq_after < 0.1  # noise: 0.05 rad/s
 
 
-@pytest.fixture(scope="module")
-def sdk():
-    from legged_gym.deploy.unitree import import_sdk
-    try:
-        return import_sdk()
-    except ConfigError as err:
-        pytest.skip(str(err).split(". Install")[0])
-
-
 def test_the_whole_path_over_dds_on_the_hung_stand_in(sdk, tmp_path, capsys):
     from legged_gym.deploy.identify.stand_in import HungStandIn
     from legged_gym.deploy.rehearsal import own_domain

@@ -62,15 +62,6 @@ def test_readiness_last_line_is_one_json_object_with_every_cell():
     assert summary["cells"][1]["check"] == "tilt" and summary["cells"][1]["achieved"] is None
 
 
-@pytest.fixture(scope="module")
-def dds():
-    probe = subprocess.run([sys.executable, "-c", "from legged_gym.deploy.unitree import import_sdk; "
-                            "import_sdk().channel.ChannelFactoryInitialize(0, 'lo')"],
-                           capture_output=True, text=True, timeout=60)
-    if probe.returncode != 0:
-        pytest.skip(f"DDS cannot start on lo: {(probe.stderr.strip().splitlines() or ['?'])[-1]}")
-
-
 def test_readiness_matrix_on_the_stand_in_tells_a_walk_from_a_trip(dds):
     # 5 s cells: the settled window is 4-5 s
     cells = matrix(LATENCY_SENSITIVE, ("robot",), (0, 30), (VX,), seconds=5.0, jobs=2)
