@@ -23,7 +23,9 @@ tau + kp (q_cmd - q) + kd (dq_cmd - dq), clipped to the motor's range; a
 `lowcmd` with a wrong CRC is dropped, as the robot drops it. `latency_ms`: each
 lowcmd is applied that long after it arrived (in lockstep, that many physics
 steps, rounded up), its kp and kd terms on q and dq of the moment it is applied,
-as a motor driver computes them.
+as a motor driver computes them. `profile` (a robot profile, `profile.py`): the robot
+world's joints are that robot's fitted damping, friction loss and armature, and its
+motors apply their fitted strength times what they are asked.
 
 Real time, as the robot: a thread publishes lowstate at 500 Hz, and every 5 ms
 of the wall clock a physics step applies the newest lowcmd. Lockstep (`lockstep`,
@@ -49,6 +51,7 @@ import numpy as np
 
 from legged_gym.deploy.spec import load_spec
 from legged_gym.deploy.observation import body_frame, projected_gravity
+from legged_gym.deploy.profile import joint_values
 from legged_gym.deploy.remote import Keyboard, parse_script, scripted_bytes
 from legged_gym.deploy.sim2sim import foot_forces, load_world, read_sensors
 from legged_gym.deploy.unitree import SDK_LEGS, lowcmd_crc, sdk_motor_index
@@ -145,12 +148,13 @@ class Track:
 class DDSStandIn:
     def __init__(self, sdk, export_dir: Path, command, domain: int = 0, fault=None, fault_at: float = 2.0,
                  lying: bool = True, settle_s: float = 0.0, lockstep: bool = False, world: str = "robot",
-                 remote_script: str = "", keyboard: Optional[Keyboard] = None, latency_ms: float = 0.0):
+                 remote_script: str = "", keyboard: Optional[Keyboard] = None, latency_ms: float = 0.0,
+                 profile: Optional[dict] = None):
         self.sdk, self.fault, self.fault_at, self.lockstep = sdk, fault, fault_at, lockstep
         self.remote_script, self.keyboard = parse_script(remote_script), keyboard
         spec = load_spec(export_dir)
         names = spec["joint_names"]
-        self.model = load_world(export_dir, spec, world)
+        self.model = load_world(export_dir, spec, world, profile)
         self.data = mujoco.MjData(self.model)
         self.dt, self.steps = self.model.opt.timestep, 0  # physics steps since the first lowcmd
         self._place_robot(spec, lying, settle_s)
@@ -164,6 +168,9 @@ class DDSStandIn:
         if world == "robot":
             self.envelope = (np.array(go2.per_joint(names, go2.MOTOR_TORQUE)),
                              np.array(go2.per_joint(names, go2.MOTOR_SPEED)))
+        # a profile's robot: its motors' strength, a gain on all they apply (its joints are in the model)
+        self.strength = np.ones(len(names)) if profile is None else np.array(joint_values(profile, names,
+                                                                                            "motor_strength"))
         self.delay = DelayLine(latency_ms / 1e3)
         self.track = Track(self.dt)
         self.feet = [self.model.body(f"{leg}_foot").id for leg in SDK_LEGS]
@@ -217,7 +224,7 @@ class DDSStandIn:
             return np.zeros(len(self.motors))
         m = [cmd.motor_cmd[i] for i in self.motors]
         q, dq = self.data.qpos[self.qadr], self.data.qvel[self.dadr]
-        tau = np.array([c.tau + c.kp * (c.q - qi) + c.kd * (c.dq - dqi) for c, qi, dqi in zip(m, q, dq)])
+        tau = self.strength * np.array([c.tau + c.kp * (c.q - qi) + c.kd * (c.dq - dqi) for c, qi, dqi in zip(m, q, dq)])
         if self.envelope is not None:
             return envelope_torque(tau, dq, *self.envelope)
         return np.clip(tau, self.ctrl_range[:, 0], self.ctrl_range[:, 1])

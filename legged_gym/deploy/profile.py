@@ -13,6 +13,7 @@ import json
 import math
 from pathlib import Path
 
+from legged_gym.robots import go2
 from legged_gym.utils.errors import ConfigError
 
 KIND = "legged_gym.robot_profile"
@@ -76,3 +77,14 @@ def write_profile(path, profile: dict) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps(check_profile(profile, path), indent=2))
     return path
+
+
+def joint_values(profile: dict, joint_names, quantity: str) -> list[float]:
+    """One of QUANTITIES as one fitted value per joint of `joint_names` (each joint its type's value)."""
+    return [float(profile["joints"][go2.part(name)][quantity]["value"]) for name in joint_names]
+
+
+def latency_ms(profile: dict) -> float:
+    """The loop's fitted actuation latency [ms]."""
+    return float(profile["latency"]["value"])
+

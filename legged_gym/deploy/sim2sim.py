@@ -21,6 +21,7 @@ import numpy as np
 from legged_gym.deploy.actuators import MotorCommand
 from legged_gym.deploy.controller import Controller
 from legged_gym.deploy.observation import RobotState, body_frame, projected_gravity
+from legged_gym.deploy.profile import joint_values
 from legged_gym.deploy.remote import Keyboard, StickCommand, decode
 from legged_gym.metrics.falls import FallDetector
 from legged_gym.metrics.summary import Summary
@@ -31,27 +32,33 @@ from legged_gym.utils.errors import ConfigError
 WORLDS = ("robot", "training")
 
 
-def load_world(export_dir: Path, spec: dict, world: str = "training") -> mujoco.MjModel:
-    """The export's scene as `world` (module docstring)."""
+def load_world(export_dir: Path, spec: dict, world: str = "training", profile: Optional[dict] = None) -> mujoco.MjModel:
+    """The export's scene as `world` (module docstring); in the robot world, with a robot profile's joints."""
     scene = mujoco.MjSpec.from_file(str(Path(export_dir) / spec["scene"]))
     if world == "robot":
-        as_built(scene, spec)
+        as_built(scene, spec, profile)
     elif world != "training":
         raise ConfigError(f"world must be one of {WORLDS}, got '{world}'.")
+    elif profile is not None:
+        raise ConfigError("a robot profile describes a Go2 as built: use the robot world, not the training one.")
     return scene.compile()
 
 
-def as_built(scene: mujoco.MjSpec, spec: dict) -> None:
-    """The Go2 as it is built, in place: mechanical stops, Unitree's joints, feet and motors, a converged
-    solver."""
+def as_built(scene: mujoco.MjSpec, spec: dict, profile: Optional[dict] = None) -> None:
+    """The Go2 as it is built, in place: mechanical stops, Unitree's joints (or a profile's: one robot's fitted
+    damping, friction loss and armature), feet and motors, a converged solver."""
     if "mechanical_joint_limits" not in spec:
         raise ConfigError("deploy.json has no mechanical_joint_limits (an export from before them): export the "
                           "policy again with play.py, or use the training world.")
-    for name, limits in zip(spec["joint_names"], spec["mechanical_joint_limits"]):
+    names = spec["joint_names"]
+    unitree = {key: [go2.UNITREE_JOINT[field]] * len(names)
+               for key, field in (("damping", "damping"), ("friction_loss", "frictionloss"), ("armature", "armature"))}
+    joints = unitree if profile is None else {key: joint_values(profile, names, key) for key in unitree}
+    for i, (name, limits) in enumerate(zip(names, spec["mechanical_joint_limits"])):
         joint = scene.joint(name)
         joint.range = list(limits)
-        joint.damping = [go2.UNITREE_JOINT["damping"], 0.0, 0.0]  # viscous only (MuJoCo's damping polynomial)
-        joint.frictionloss, joint.armature = go2.UNITREE_JOINT["frictionloss"], go2.UNITREE_JOINT["armature"]
+        joint.damping = [joints["damping"][i], 0.0, 0.0]  # viscous only (MuJoCo's damping polynomial)
+        joint.frictionloss, joint.armature = joints["friction_loss"][i], joints["armature"][i]
     for actuator in scene.actuators:
         bound = go2.per_joint([actuator.target], go2.MOTOR_TORQUE)[0]
         actuator.ctrlrange = [-bound, bound]

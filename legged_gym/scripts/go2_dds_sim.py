@@ -22,7 +22,10 @@ same messages and safety layer, deterministic where a loaded CPU cannot keep
 200 Hz and late ticks would add latency the policy was not trained with.
 `--latency_ms` applies each lowcmd that long after it arrived (in lockstep, that
 many physics steps), its kp and kd terms on the joint state of that moment, as a
-motor driver does: a robot's actuation latency, deterministically.
+motor driver does: a robot's actuation latency, deterministically. `--profile
+<file>` simulates the Go2 a robot profile describes (identify_go2.py writes one):
+its joints' damping, friction loss, armature and motor strength, and, unless
+--latency_ms says otherwise, its latency.
 """
 
 import argparse
@@ -31,8 +34,10 @@ import signal
 import sys
 import threading
 import time
+from pathlib import Path
 
 from legged_gym.deploy.dds_sim import FAULTS, DDSStandIn
+from legged_gym.deploy.profile import latency_ms, load_profile
 from legged_gym.deploy.remote import KEYBOARD_HELP, Keyboard
 from legged_gym.deploy.robot_loop import REALTIME_SWITCH_S
 from legged_gym.deploy.sim2sim import WORLDS
@@ -58,31 +63,36 @@ def main(argv=None) -> int:
     p.add_argument("--fault_at", type=float, default=2.0, help="[s] after the first lowcmd, when the fault starts")
     p.add_argument("--lockstep", action="store_true",
                    help="one physics step per lowcmd, on simulated time (with deploy_go2.py --lockstep)")
-    p.add_argument("--latency_ms", type=float, default=0.0,
-                   help="apply each lowcmd this long after it arrives (lockstep: whole physics steps, rounded up)")
+    p.add_argument("--latency_ms", type=float, default=None,
+                   help="apply each lowcmd this long after it arrives (lockstep: whole physics steps, rounded up); "
+                        "default 0, or the profile's")
+    p.add_argument("--profile", type=Path, help="a robot profile (identify_go2.py): simulate that Go2")
     p.add_argument("--world", choices=WORLDS, default="robot",
                    help="the Go2 as it is built (default), or the export's training scene")
     remote = p.add_mutually_exclusive_group()
     remote.add_argument("--remote", default="", help='a scripted remote, "T:HELD; ...", e.g. "0:L2+A; 2:ly=1; 8:"')
     remote.add_argument("--keyboard", action="store_true", help="this terminal's keys as the remote")
     args = p.parse_args(argv)
-    if args.latency_ms < 0:
+    if args.latency_ms is not None and args.latency_ms < 0:
         p.error("--latency_ms is a delay: give 0 or more")
     sys.setswitchinterval(REALTIME_SWITCH_S)
     try:
         export_dir = cli.export_dir(args)
+        profile = load_profile(args.profile) if args.profile else None
+        latency = args.latency_ms if args.latency_ms is not None else (latency_ms(profile) if profile else 0.0)
         keyboard = Keyboard() if args.keyboard else None
         sim = DDSStandIn(import_sdk(), export_dir, args.command, args.domain, args.fault, args.fault_at,
                          lying=args.start == "lying", settle_s=args.settle_s, lockstep=args.lockstep,
                          world=args.world, remote_script=args.remote, keyboard=keyboard,
-                         latency_ms=args.latency_ms)
+                         latency_ms=latency, profile=profile)
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: sim.stop.set())
     print(f"go2_dds_sim: {export_dir} on lo, domain {args.domain}, {args.world} world"
-          f"{', lockstep' if args.lockstep else ''}, lowcmd applied {args.latency_ms:g} ms late", flush=True)
+          f"{', lockstep' if args.lockstep else ''}, lowcmd applied {latency:g} ms late"
+          f"{f', the robot of {args.profile}' if profile else ''}", flush=True)
     if keyboard is not None:
         print(KEYBOARD_HELP, flush=True)
         threading.Thread(target=read_keys, args=(keyboard, sim.stop), daemon=True).start()

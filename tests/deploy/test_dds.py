@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from legged_gym.deploy import sim2sim
-from legged_gym.deploy.dds_sim import DelayLine, envelope_torque
+from legged_gym.deploy.dds_sim import DDSStandIn, DelayLine, envelope_torque
 from legged_gym.deploy.rehearsal import SCRIPTS, Rehearsal, own_core, own_domain, rehearse, start_stand_in
 from legged_gym.deploy.replay import log_series, side_figures, simulate
 from legged_gym.deploy.run_log import FLUSH_S, read_run_log
@@ -122,6 +122,21 @@ def test_dds_delay_line_applies_the_newest_lowcmd_due_and_holds_it():
     line.push(0.005, "b")
     assert line.due(0.005) is None and line.due(0.010) == "a" and line.due(0.015) == "b" and line.due(1.0) == "b"
     assert DelayLine(0.0).due(0.0) is None
+
+
+def test_dds_a_profiles_stand_in_motors_apply_its_strength(sdk, known_robot):
+    from types import SimpleNamespace
+    sim = DDSStandIn(sdk, POLICY, [0.0, 0.0, 0.0], domain=own_domain(), lockstep=True, profile=known_robot)
+    cmd = SimpleNamespace(motor_cmd=[SimpleNamespace(tau=1.0, kp=0.0, q=0.0, kd=0.0, dq=0.0)] * 20)
+    strength = {"hip": 0.8, "thigh": 0.9, "calf": 1.0}
+    names = load_spec(POLICY)["joint_names"]
+    assert sim._motor_torques(cmd) == pytest.approx([strength[go2.part(n)] for n in names])
+
+
+def test_go2_dds_sim_names_the_fix_for_a_missing_profile(tmp_path, capsys):
+    from legged_gym.scripts import go2_dds_sim
+    assert go2_dds_sim.main(["--policy", str(POLICY), "--profile", str(tmp_path / "go2.json")]) == 2
+    assert "identify_go2.py writes one" in capsys.readouterr().err
 
 
 def test_dds_stand_in_motors_keep_the_go2s_torque_speed_envelope():

@@ -50,3 +50,22 @@ def test_foreign_files_are_one_line_errors(tmp_path):
         with pytest.raises(ConfigError) as err:
             load_profile(tmp_path / name)
         assert words in str(err.value) and "\n" not in str(err.value)
+
+
+def test_the_robot_world_of_a_profile_has_that_robots_joints(known_robot):
+    from legged_gym.deploy.sim2sim import load_world
+    from legged_gym.deploy.spec import load_spec
+    from legged_gym.robots import go2
+    from legged_gym.utils.runs import pretrained_policy_dir
+    export = pretrained_policy_dir("go2_sata_robot")
+    spec, robot = load_spec(export), known_robot
+    model = load_world(export, spec, "robot", robot)
+    for name in spec["joint_names"]:
+        dof, kind = model.joint(name).dofadr[0], go2.part(name)
+        assert model.dof_damping[dof] == pytest.approx(robot["joints"][kind]["damping"]["value"])
+        assert model.dof_frictionloss[dof] == pytest.approx(robot["joints"][kind]["friction_loss"]["value"])
+        assert model.dof_armature[dof] == pytest.approx(robot["joints"][kind]["armature"]["value"])
+    unitree = load_world(export, spec, "robot")
+    assert unitree.dof_damping[6:] == pytest.approx(go2.UNITREE_JOINT["damping"])
+    with pytest.raises(ConfigError, match="use the robot world"):
+        load_world(export, spec, "training", robot)
