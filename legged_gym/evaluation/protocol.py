@@ -89,7 +89,8 @@ TERRAINS = (("flat", "plane"), ("rough", "heightfield"))
 # command's robots on every tile in turn (64 tiles: one robot a tile for each block of 64 robots)
 PROTOCOL_GROUND = ["terrain.layout=graded", "terrain.seed=1", "terrain.spawn=every_tile"]
 # each command's robots in blocks of `robots` (64): more where robots differ most from one another (walking
-# fast, on rough ground most), so that the vx figures' 95 % intervals are within 0.01 m/s (docs/evaluation.md)
+# fast, on rough ground most), sized so that the recipe's robot policy's vx figures have 95 % intervals of
+# 0.008 m/s at 1.5x the wall clock of 64 robots a command (docs/evaluation.md)
 BLOCKS = {"flat": (1, 1, 2, 2, 1, 1, 1, 1), "rough": (1, 2, 4, 6, 1, 1, 1, 1)}
 
 
