@@ -47,7 +47,8 @@ def parse_args(argv=None):
                    help="training run folders for a policy's curves; default: its export's training/")
     p.add_argument("--robots", type=int, default=32, help="robots per speed in the speed test and gait")
     p.add_argument("--seconds", type=float, default=10.0, help="seconds of walking per speed")
-    p.add_argument("--protocol_robots", type=int, default=64, help="robots per command in the protocol (0: skip it)")
+    p.add_argument("--protocol_robots", type=int, default=64,
+                   help="the protocol's block of robots, 1 to 6 a command (64; 0: skip it)")
     p.add_argument("--trials", type=int, default=32, help="robots per robustness condition (0: skip the suite)")
     p.add_argument("--out", default=str(REPORT), help="where the report goes, figures beside it (default: %(default)s)")
     p.set_defaults(seed=1)
