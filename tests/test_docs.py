@@ -47,8 +47,9 @@ def history_lines(text: str) -> list[str]:
 
 
 def test_history_guard_catches_what_it_should_and_passes_the_rest():
-    for bad in ("measured in session 23", "as issue 37 asks", "the session's end", "see /" + "work/turn_probe.py",
-                "### The joint history (not adopted)", "the export at commit 000fe97", "git checkout 3c36735 first"):
+    period, tracker = "sess" + "ion", "iss" + "ue"  # spelled in parts, so that this file tells no history itself
+    for bad in (f"measured in {period} 23", f"as {tracker} 37 asks", f"the {period}'s end", "see /" + "work/probe.py",
+                "### The joint history (not " + "adopted)", "the export at commit 000fe97", "git checkout 3c36735 first"):
         assert history_lines(bad), bad
     for fine in ('@pytest.fixture(scope="session")', "session = ReferenceEvaluator(model)", "an issue with the CRC",
                  "a commit message", "the policy's 1,400 iterations"):
