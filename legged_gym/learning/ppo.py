@@ -12,6 +12,8 @@ autocast as the update (a quarter of the collection's non-physics time in fp32),
 so the stored log-probabilities come from the precision that recomputes them.
 With `entropy_decay="growth"` the entropy bonus is scaled by 1 - G before each
 update; from `entropy_off_from_steps` (the environment's policy step) it is 0.
+With symmetry augmentation (learning/symmetry.py) the estimator also
+regresses the mirrored histories on the mirrored velocities.
 The checkpoint gains the estimator optimizer and the environment's state (the
 growth step), so a resumed run continues the same G(t) curve. Under torchrun the
 estimator's gradients are averaged over ranks like PPO's, and a stop the ranks
@@ -111,10 +113,14 @@ class EstimatorPPO(PPO):
         actor = self._raw_actor
         obs = self.storage.observations.flatten(0, 1)
         history, target = obs[actor.history_group], obs[self.estimator_target_group]
+        n = history.shape[0]
+        if self.symmetry is not None and self.symmetry.use_data_augmentation:
+            history = torch.cat([history, self.env.mirror(actor.history_group, history)])
+            target = torch.cat([target, self.env.mirror(self.estimator_target_group, target)])
         loss = regress(actor, self.estimator_optimizer, history, target, self.estimator_num_epochs,
                        self.estimator_num_mini_batches, self.use_mixed_precision, self.max_grad_norm,
                        self._reduce_gradients if self.is_multi_gpu else None)
-        error = velocity_error(actor, history, target).norm(dim=-1).mean().item()
+        error = velocity_error(actor, history[:n], target[:n]).norm(dim=-1).mean().item()
         return {"estimator": loss, "estimator_velocity_error_mps": error}
 
     def reduce_parameters(self) -> None:

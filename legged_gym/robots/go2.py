@@ -30,6 +30,16 @@ def mirrored(joint_name: str, left_value: float) -> float:
     return -left_value if part(joint_name) == "hip" and joint_name[1] == "R" else left_value
 
 
+def mirror_joints(joint_names) -> tuple[list[int], list[float]]:
+    """The left-right mirror of a per-joint vector: `mirrored[i] = sign[i] * x[index[i]]`, each leg taking its
+    partner's value (FL <-> FR, RL <-> RR) and the hips negated (abduction changes side; thighs and calves
+    swing in the sagittal plane)."""
+    partner = {"L": "R", "R": "L"}
+    index = [list(joint_names).index(n[0] + partner[n[1]] + n[2:]) for n in joint_names]
+    sign = [-1.0 if part(n) == "hip" else 1.0 for n in joint_names]
+    return index, sign
+
+
 def per_joint(joint_names, by_part: tuple) -> list[float]:
     """A (hip, thigh, calf) triple, e.g. MOTOR_TORQUE, as one value per joint of `joint_names`."""
     return [by_part[("hip", "thigh", "calf").index(part(n))] for n in joint_names]

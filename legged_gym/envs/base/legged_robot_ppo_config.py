@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 from typing import Optional
 
 from legged_gym.learning.actor import VELOCITY_SOURCES
+from legged_gym.learning.symmetry import SymmetryCfg
 from legged_gym.utils.errors import ConfigError
 
 
@@ -76,6 +77,7 @@ class LeggedRobotPPOCfg:
     algorithm: AlgorithmCfg = field(default_factory=AlgorithmCfg)
     policy: PolicyCfg = field(default_factory=PolicyCfg)
     estimator: EstimatorCfg = field(default_factory=EstimatorCfg)
+    symmetry: SymmetryCfg = field(default_factory=SymmetryCfg)  # left-right mirroring (learning/symmetry.py)
     seed: int = 1
 
     def to_rsl_rl(self, velocity_scale: float, velocity_source: Optional[str] = None) -> dict:
@@ -98,6 +100,7 @@ class LeggedRobotPPOCfg:
                 "estimator_learning_rate": e.learning_rate,
                 "estimator_num_epochs": e.num_epochs,
                 "estimator_num_mini_batches": e.num_mini_batches,
+                "symmetry_cfg": self.symmetry.to_rsl_rl(),
             },
             "actor": {
                 "class_name": "legged_gym.learning.actor:EstimatorActor",

@@ -9,14 +9,17 @@ of `HISTORY_FRAME` ([q - q_default, qdot, acc, w, g], noisy and scaled as the
 policy sees them) feeds the velocity estimator, and the critic sees the clean
 observation plus the base height above the terrain, the friction and the
 added base mass (and, where they are randomized, each robot's joints). `v`
-comes first in every layout: the estimator replaces it at deployment.
+comes first in every layout: the estimator replaces it at deployment. `mirror`
+gives every observation group and the action as the robot mirrored left to
+right would see them (the symmetry extension's input, `learning/symmetry.py`).
 """
 
 import torch
 from tensordict import TensorDict
 
 from legged_gym.envs.base.legged_robot import LeggedRobot
-from legged_gym.envs.go2.observations import HISTORY_FRAME, SENT_SOURCE, TERMS
+from legged_gym.envs.go2.observations import HISTORY_FRAME, SENT_SOURCE, TERMS, mirror_map
+from legged_gym.robots import go2
 
 
 class Go2Robot(LeggedRobot):
@@ -53,6 +56,31 @@ class Go2Robot(LeggedRobot):
             [torch.full((sizes[t],), h) for t, h in zip(self.OBS_LAYOUT, half)]) * self.obs_scale
         self.num_obs = start
         self.policy_obs = torch.zeros(self.num_envs, self.num_obs)
+        self.mirror_maps = self._mirror_maps()
+
+    def _mirror_maps(self) -> dict:
+        """(index, sign) of each observation group's mirror and the action's; what only the critic sees (base
+        height, friction, mass, joints alike on all 12) reads the same mirrored."""
+        def as_tensors(index, sign):
+            return torch.tensor(index), torch.tensor(sign)
+        layout = mirror_map(self.OBS_LAYOUT, self.joint_names)
+        extra = 1 + sum(p.shape[1] for p in self._privileged())
+        frame_index, frame_sign = mirror_map(HISTORY_FRAME, self.joint_names)
+        frames = self.cfg.estimator.history_length
+        return {
+            "policy": as_tensors(*layout),
+            "critic": as_tensors(layout[0] + list(range(self.num_obs, self.num_obs + extra)),
+                                 layout[1] + [1.0] * extra),
+            "estimator_history": as_tensors([f * len(frame_index) + i for f in range(frames) for i in frame_index],
+                                            frame_sign * frames),
+            "estimator_target": as_tensors(*mirror_map(("v",), self.joint_names)),
+            "actions": as_tensors(*go2.mirror_joints(self.joint_names)),
+        }
+
+    def mirror(self, group: str, x: torch.Tensor) -> torch.Tensor:
+        """`x` (..., size) of observation group `group` (or "actions") as the mirrored robot has it."""
+        index, sign = self.mirror_maps[group]
+        return x[..., index.to(x.device)] * sign.to(x.device, x.dtype)
 
     def observation_size(self, name: str) -> int:
         return (self.num_actions if TERMS[name].per_joint else 3) * TERMS[name].frames
