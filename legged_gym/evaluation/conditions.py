@@ -1,5 +1,7 @@
-"""The conditions a policy is evaluated at, as config overrides: deployment, the nominal robot, a fixed latency."""
+"""The conditions a policy is evaluated at, as config overrides: deployment, the nominal robot, a fixed latency,
+one Go2 as a robot profile describes it."""
 
+from legged_gym.deploy.profile import latency_ms, load_profile
 from legged_gym.envs.base.legged_robot_config import SimCfg
 from legged_gym.utils.errors import ConfigError
 
@@ -29,3 +31,12 @@ def latency_overrides(ms: float) -> list[str]:
     """Every robot's torque (or PD target) reaches the motors `ms` after the state it was computed from."""
     d = latency_substeps(ms)
     return [f"latency.substeps=[{d},{d}]"]
+
+
+def profile_overrides(path) -> tuple[list[str], float]:
+    """The Go2 of robot profile `path`: every robot with its fitted joints and its latency, the latency to the
+    nearest whole physics substep (the simulation's resolution); also that latency in ms."""
+    step_ms = SimCfg.dt * 1e3
+    substeps = round(latency_ms(load_profile(path)) / step_ms)
+    return ["domain_rand.joint_dynamics.randomize=false", f"domain_rand.joint_dynamics.profile={path}",
+            f"latency.substeps=[{substeps},{substeps}]"], substeps * step_ms

@@ -24,7 +24,10 @@ instead of its estimate: a diagnosis of actor against estimator, not the protoco
 reaching the motors X ms after the state it was computed from (a multiple of
 the 5 ms substep; default 0, as in training without latency); `--nominal` on the
 export's nominal robot (no added mass, friction 1, no pushes) instead of the
-randomized ones. The last line keeps its format under both. `--record` (checkpoints
+randomized ones; `--profile <file>` on the Go2 a robot profile describes
+(identify_go2.py): every robot with its fitted joints and latency (to the
+nearest 5 ms substep), with --nominal also its nominal masses and friction.
+The last line keeps its format under each. `--record` (checkpoints
 only) appends the five figures to the run's evaluations.csv, which plot_curves.py
 draws over iterations (`Eval/rough_vx_err`, ...). See docs/evaluation.md.
 """
@@ -33,7 +36,7 @@ import sys
 from pathlib import Path
 
 from legged_gym.evaluation import records
-from legged_gym.evaluation.conditions import NOMINAL, latency_overrides
+from legged_gym.evaluation.conditions import NOMINAL, latency_overrides, profile_overrides
 from legged_gym.evaluation.policies import EnvSettings, PolicySource, add_policy_args, load
 from legged_gym.evaluation.protocol import (eval_line, pooled_over_seeds, protocol_overrides, report,
                                             run_protocol, seed_spread, summary)
@@ -45,7 +48,8 @@ from legged_gym.utils.errors import ConfigError
 
 def make(args, source: PolicySource, terrain: str, num_envs: int, loaded: list, seed: int):
     settings = EnvSettings.from_args(args, num_envs=num_envs, seed=seed)
-    overrides = protocol_overrides(terrain) + latency_overrides(args.latency_ms) + (NOMINAL if args.nominal else [])
+    robot = profile_overrides(args.profile)[0] if args.profile else latency_overrides(args.latency_ms)
+    overrides = protocol_overrides(terrain) + (NOMINAL if args.nominal else []) + robot
     env, policy, path = load(source, settings, overrides, "simulator" if args.true_velocity else "estimate")
     loaded.append(Path(path))
     return env, policy
@@ -54,7 +58,8 @@ def make(args, source: PolicySource, terrain: str, num_envs: int, loaded: list, 
 def record(args, checkpoint: Path, results: dict) -> Path:
     """One row of the checkpoint's run's evaluations.csv (`records`)."""
     iteration = {path: i for i, path in checkpoints(checkpoint.parent).items()}[checkpoint]
-    conditions = {"latency_ms": args.latency_ms, "robots": "nominal" if args.nominal else "randomized",
+    robots = f"profile {args.profile}" if args.profile else "nominal" if args.nominal else "randomized"
+    conditions = {"latency_ms": args.latency_ms, "robots": robots,
                   "velocity": "simulator" if args.true_velocity else "estimate", "cpu": cpu_model()}
     return records.append(checkpoint.parent, iteration, summary(results), conditions)
 
@@ -70,6 +75,8 @@ def main(argv=None) -> int:
     p.add_argument("--latency_ms", type=float, default=0.0,
                    help="every robot's actuation latency [ms], a multiple of 5 (default 0)")
     p.add_argument("--nominal", action="store_true", help="the export's nominal robot instead of randomized ones")
+    p.add_argument("--profile", type=Path,
+                   help="a robot profile (identify_go2.py): every robot with that Go2's joints and latency")
     p.add_argument("--record", action="store_true",
                    help="append the figures to the run's evaluations.csv (learning curves draw them: plot_curves.py)")
     p.add_argument("--seeds", help="comma-separated seeds: the protocol once per seed, figures averaged over them")
@@ -77,6 +84,10 @@ def main(argv=None) -> int:
     seeds = parse_seeds(p, args)
     try:
         source, loaded = PolicySource.from_args(args), []
+        if args.profile:
+            if args.latency_ms:
+                raise ConfigError("--profile brings its robot's latency: give --profile or --latency_ms, not both.")
+            args.latency_ms = profile_overrides(args.profile)[1]
         if args.record and source.export is not None:
             raise ConfigError("--record writes a row of a training run's evaluations: use --load_run/--checkpoint, "
                               "not --policy or --pretrained.")
@@ -94,8 +105,10 @@ def main(argv=None) -> int:
         return 2
     if args.true_velocity:
         print("actor on the simulator's velocity (a diagnosis, not the protocol)")
-    if args.latency_ms or args.nominal:
-        print(f"conditions: latency {args.latency_ms:g} ms, {'nominal robot' if args.nominal else 'randomized robots'}")
+    if args.latency_ms or args.nominal or args.profile:
+        robots = "nominal robot" if args.nominal else "randomized robots"
+        joints = f", the joints of {args.profile}" if args.profile else ""
+        print(f"conditions: latency {args.latency_ms:g} ms, {robots}{joints}")
     if len(seeds) > 1:
         print(seed_spread(seeds, runs))
         print(f"mean over {len(seeds)} seeds:")

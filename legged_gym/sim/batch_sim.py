@@ -200,14 +200,17 @@ class BatchSim:
         return np.array([m.dof_damping[dof], m.dof_frictionloss[dof], m.dof_armature[dof], m.actuator_gear[0, 0]])
 
     def set_joint_dynamics(self, ids: np.ndarray, dynamics: np.ndarray) -> None:
-        """Simulations `ids` get (len(ids), 4) [damping, friction loss, armature, motor strength] on every motor
-        joint. Armature and gear feed mj_setConst, which then runs for those simulations (their state stays)."""
+        """Simulations `ids` get [damping, friction loss, armature, motor strength]: (len(ids), 4) alike on every
+        motor joint, or (len(ids), njoints, 4) per joint. Armature and gear feed mj_setConst, which then runs for
+        those simulations (their state stays)."""
         if not len(ids):
             return
         rows = np.asarray(ids)[:, None]
+        per_joint = np.broadcast_to(dynamics[:, None, :] if dynamics.ndim == 2 else dynamics,
+                                    (len(ids), len(self.dof_adr), 4))
         for column, name in enumerate(("dof_damping", "dof_frictionloss", "dof_armature")):
-            self.batch.expand(name)[rows, self.dof_adr] = dynamics[:, column, None]
-        self.batch.expand("actuator_gear")[rows, np.arange(len(self.dof_adr)), 0] = dynamics[:, 3, None]
+            self.batch.expand(name)[rows, self.dof_adr] = per_joint[:, :, column]
+        self.batch.expand("actuator_gear")[rows, np.arange(len(self.dof_adr)), 0] = per_joint[:, :, 3]
         self.batch.set_const(ids)
 
     def reset(self, ids: np.ndarray, qpos: np.ndarray, qvel: np.ndarray) -> None:

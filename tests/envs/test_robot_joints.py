@@ -186,3 +186,21 @@ def test_a_joint_past_the_trained_range_ends_no_episode_before_the_terminations_
 def test_a_negative_stage_step_is_a_config_error():
     with pytest.raises(ConfigError, match="asset.termination_from_steps count policy steps"):
         robot_env("asset.termination_from_steps=-1")
+
+
+def test_a_robot_profile_gives_every_robot_its_fitted_joints_by_joint_type(known_robot_file):
+    env = robot_env("domain_rand.joint_dynamics.randomize=false",
+                    f"domain_rand.joint_dynamics.profile={known_robot_file}", num_envs=3)
+    dof, batch = env.sim.dof_adr, env.sim.batch
+    by_type = {"hip": 0, "thigh": 1, "calf": 2}
+    expected = np.array([by_type[name.split("_")[1]] + 1 for name in env.joint_names], dtype=float)  # 1, 2, 3
+    env.reset_idx(torch.arange(3))  # resets keep them
+    np.testing.assert_allclose(batch.expand("dof_damping")[:, dof], np.tile(0.1 * expected, (3, 1)))
+    np.testing.assert_allclose(batch.expand("dof_frictionloss")[:, dof], np.tile(0.05 * expected, (3, 1)))
+    np.testing.assert_allclose(batch.expand("dof_armature")[:, dof], np.tile(0.01 * expected, (3, 1)))
+    np.testing.assert_allclose(batch.expand("actuator_gear")[:, :, 0], np.tile(0.7 + 0.1 * expected, (3, 1)))
+
+
+def test_a_robot_profile_with_randomized_joints_says_to_turn_the_draw_off(known_robot_file):
+    with pytest.raises(ConfigError, match="randomize=false"):
+        robot_env(f"domain_rand.joint_dynamics.profile={known_robot_file}")

@@ -291,3 +291,12 @@ def test_all_at_two_latencies_writes_table_iv_side_by_side(tmp_path, monkeypatch
     text = report.read_text()
     assert "| policy | side_push@0ms | side_push@15ms | tunnel@0ms | tunnel@15ms |" in text
     assert "| go2_sata_robot | " in text and (tmp_path / "robustness_side_push.png").is_file()
+
+
+def test_a_profiles_latency_becomes_the_nearest_whole_substep(known_robot, tmp_path):
+    from legged_gym.deploy.profile import write_profile
+    from legged_gym.evaluation.conditions import profile_overrides
+    known_robot["latency"]["value"] = 7.9
+    overrides, ms = profile_overrides(write_profile(tmp_path / "robot.json", known_robot))
+    assert "latency.substeps=[2,2]" in overrides and ms == 10.0
+    assert "domain_rand.joint_dynamics.randomize=false" in overrides

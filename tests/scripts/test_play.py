@@ -249,3 +249,15 @@ def test_gait_figure_and_line_from_a_rollout(log_root, tmp_path, capsys):
     lines = capsys.readouterr().out.splitlines()
     assert any(line.startswith("gait: duty=") and "coherent=" in line for line in lines)
     assert out.stat().st_size > 5_000
+
+
+def test_evaluate_on_a_robot_profile_names_its_latency_and_joints(known_robot_file, capsys):
+    from legged_gym.scripts import evaluate
+    argv = ["--task", "go2_sata_robot", "--pretrained", "--robots", "1", "--seconds", "0.5", "--sim_threads", "1",
+            "--profile", str(known_robot_file)]
+    assert evaluate.main(argv) == 0
+    out = capsys.readouterr().out.strip().splitlines()
+    assert f"conditions: latency 15 ms, randomized robots, the joints of {known_robot_file}" in out
+    assert out[-1].startswith("eval: flat_vx_err=")
+    assert evaluate.main([*argv, "--latency_ms", "20"]) == 2
+    assert "give --profile or --latency_ms, not both" in capsys.readouterr().err

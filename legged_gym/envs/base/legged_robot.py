@@ -19,6 +19,7 @@ import torch
 from tensordict import TensorDict
 
 from legged_gym.actuators import make_actuator, ramped_upper
+from legged_gym.deploy.profile import QUANTITIES, joint_values, load_profile
 from legged_gym.envs.base.legged_robot_config import LeggedRobotCfg
 from legged_gym.schedules import Growth, in_turning_stage, ramp_fraction, turning_reward_scales
 from legged_gym.sim.batch_sim import BatchSim, build_spec, compile_spec, joint_ranges_of, motor_joints
@@ -66,6 +67,7 @@ class LeggedRobot:
         # unless asset.mechanical_stops)
         self.dof_limits = torch.tensor([trained[name] for name in self.joint_names])
         self.joint_dynamics = torch.from_numpy(np.tile(self.sim.nominal_joint_dynamics(), (self.num_envs, 1))).float()
+        self._profile_joints()
         self._init_buffers(model)
         self.latency_range = self._latency_range(cfg.latency.substeps)
         self.policy_step = 0  # policy steps since the run's first (the latency ramp and the turning stage)
@@ -170,6 +172,19 @@ class LeggedRobot:
         opened = self.G * ramp_fraction(self.policy_step, jd.ramp_start_steps, jd.ramp_steps)
         self.joint_dynamics[env_ids] = nominal + (drawn - nominal) * opened
         self.sim.set_joint_dynamics(env_ids.numpy(), self.joint_dynamics[env_ids].double().numpy())
+
+    def _profile_joints(self) -> None:
+        """Every robot on the fitted joints of `domain_rand.joint_dynamics.profile`, when one is given."""
+        jd = self.cfg.domain_rand.joint_dynamics
+        if jd.profile is None:
+            return
+        if jd.randomize:
+            raise ConfigError("domain_rand.joint_dynamics.profile gives every robot one Go2's joints: set "
+                              "domain_rand.joint_dynamics.randomize=false with it.")
+        profile = load_profile(jd.profile)
+        per_joint = np.array([joint_values(profile, self.joint_names, q) for q in QUANTITIES]).T  # (njoints, 4)
+        per_joint[:, 3] *= self.sim.nominal_joint_dynamics()[3]  # strength: a gain on the MJCF's gear
+        self.sim.set_joint_dynamics(np.arange(self.num_envs), np.repeat(per_joint[None], self.num_envs, axis=0))
 
     def _joint_draw(self, jd, n: int) -> torch.Tensor:
         """n uniform draws of (damping, friction loss, armature, motor strength) over their ranges, the damping
