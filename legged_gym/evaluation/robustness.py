@@ -206,9 +206,10 @@ def latencies(latency_ms) -> list[float]:
 
 
 def run_suite(source, settings, names: list[str], latency_ms: list[float], trials: int, seed: int,
-               log=print) -> tuple[dict, str]:
+               log=print, robot=()) -> tuple[dict, str]:
     """Every scenario's results at every latency (keyed "<scenario>", or "<scenario>@15ms" for a latency other
-    than 0) for one policy, and the solver settings they ran at. `settings(num_envs)` gives the EnvSettings."""
+    than 0) for one policy, and the solver settings they ran at. `settings(num_envs)` gives the EnvSettings;
+    `robot`, overrides of the robot simulated (a profile's joints), come before a scenario's own."""
     from legged_gym.evaluation.policies import load
     from legged_gym.evaluation.report import latency_key
     runs = [(name, ms) for ms in latency_ms for name in names if ms == 0 or name not in OWN_LATENCY]
@@ -216,7 +217,7 @@ def run_suite(source, settings, names: list[str], latency_ms: list[float], trial
     for i, (name, ms) in enumerate(runs, 1):
         def make(num_envs, overrides, late=latency_overrides(ms)):  # a scenario's own latency comes after, and wins
             nonlocal solver
-            env, policy = load(source, settings(num_envs), [*late, *overrides])[:2]
+            env, policy = load(source, settings(num_envs), [*late, *robot, *overrides])[:2]
             solver = solver_settings(env)
             return env, policy
         start, key = time.perf_counter(), latency_key(name, ms)

@@ -8,7 +8,8 @@ side_push, vertical_stomp, soft_terrain, tunnel, slippery, leg_sweep, payload,
 ood_speed, latency (0-30 ms of actuation latency on the nominal robot), joint_dynamics
 (the corners of the randomized joint model, Unitree's, at 0 and 15 ms). `--latency_ms 15`
 runs every other scenario with every robot's actuation 15 ms late, `--latency_ms 0,15` at both (the
-report's Table IV block shows them side by side).
+report's Table IV block shows them side by side). `--profile <file>` runs them on the Go2 a robot profile
+describes (identify_go2.py): its fitted joints, at its latency to the nearest 5 ms substep.
 `--set sim.solver_iterations=50 --set sim.ls_iterations=50` reruns them at a
 converged solver setting (the default is the MJCF's 4 and 8). Robots start
 standing on flat ground at deployment conditions and settle 2 s; success is no
@@ -19,6 +20,7 @@ line is `robustness: <scenario>=<success fraction> ...`.
 import sys
 from functools import partial
 
+from legged_gym.evaluation.conditions import profile_overrides
 from legged_gym.evaluation.policies import EnvSettings, PolicySource, add_policy_args
 from legged_gym.evaluation.robustness import REPORT, latencies, run_all, run_suite, selected, summary_line, table
 from legged_gym.evaluation.scenarios import SCENARIOS
@@ -40,6 +42,8 @@ def parse_args(argv=None):
                    help="every robot's actuation this many ms late in every scenario (the latency and joint_dynamics "
                         "scenarios run at 0 only: they set their own); multiples of the 5 ms substep, comma-separated "
                         "(0,15: each scenario at each, side by side in the report)")
+    p.add_argument("--profile", help="a robot profile (identify_go2.py): every scenario on that Go2, its joints and "
+                                     "latency (instead of --latency_ms)")
     return p.parse_args(argv)
 
 
@@ -50,13 +54,21 @@ def main(argv=None) -> int:
     log = partial(print, flush=True)
     try:
         names, latency_ms = selected(args.scenarios, args.trials), latencies(args.latency_ms)
+        robot = []
+        if args.profile:
+            if args.all or latency_ms != [0.0]:
+                raise ConfigError("--profile brings its robot's latency and is for one policy: give it without "
+                                  "--latency_ms and --all.")
+            robot, ms = profile_overrides(args.profile)
+            latency_ms = [ms]
+            print(f"the Go2 of {args.profile}: its joints, latency {ms:g} ms", flush=True)
         if args.all:
             command = "python legged_gym/scripts/robustness.py " + " ".join(sys.argv[1:] if argv is None else argv)
             out = run_all(settings, names, latency_ms, args.trials, args.seed, args.out, command, log)
             print(f"Report: {out} (figures beside it)")
             return 0
         results, solver = run_suite(PolicySource.from_args(args), settings, names, latency_ms, args.trials,
-                                    args.seed, log)
+                                    args.seed, log, robot)
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2

@@ -170,6 +170,19 @@ def test_robustness_cli_runs_a_scenario_on_the_shipped_policy_and_names_its_solv
     assert robustness.main(["--scenarios", "nope"]) == 2
 
 
+def test_robustness_on_a_robot_profile_runs_at_its_latency(capsys, monkeypatch, known_robot_file):
+    from legged_gym.evaluation import robustness as suite
+    from legged_gym.scripts import robustness
+    monkeypatch.setattr(suite, "SCENARIOS", {name: quick(cls) for name, cls in SCENARIOS.items()})
+    argv = ["--task", "go2_sata_robot", "--pretrained", "--scenarios", "leg_sweep", "--trials", "1",
+            "--sim_threads", "1", "--profile", str(known_robot_file)]
+    assert robustness.main(argv) == 0
+    out = capsys.readouterr().out.strip().splitlines()
+    assert out[0] == f"the Go2 of {known_robot_file}: its joints, latency 15 ms"
+    assert out[-1].startswith("robustness: leg_sweep@15ms=")
+    assert robustness.main([*argv, "--latency_ms", "20"]) == 2
+
+
 def test_all_writes_the_report_and_its_figures(tmp_path, monkeypatch):
     from legged_gym.evaluation import robustness as suite
     from legged_gym.scripts import robustness
