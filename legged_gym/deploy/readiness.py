@@ -90,18 +90,18 @@ class Cell:
 
 
 def run_cell(export_dir: Path, world: str, latency_ms: float, command, seconds: float, domain: int,
-             unitree_mujoco: Optional[Path] = None) -> Cell:
-    """One lockstep rehearsal on `domain`; `world` "unitree" needs `unitree_mujoco`."""
+             unitree_mujoco: Optional[Path] = None, profile: Optional[Path] = None) -> Cell:
+    """One lockstep rehearsal on `domain`; `world` "unitree" needs `unitree_mujoco`; `profile`: that Go2's joints."""
     run = rehearse(export_dir, list(command), seconds, domain=domain, lockstep=True, latency_ms=latency_ms,
                    world="robot", unitree_mujoco=unitree_mujoco if world == "unitree" else None,
-                   deploy_args=["--end_on_trip", "--log", os.devnull])
+                   deploy_args=["--end_on_trip", "--log", os.devnull], profile=profile)
     tripped_at, trigger = run.tripped or (None, None)
     return Cell(world, latency_ms, tuple(command), run.fell_at, tripped_at, trigger,
                 float(run.settled[int(np.flatnonzero(command)[0])]))
 
 
 def matrix(export_dir: Path, worlds=("robot",), latencies=LATENCIES_MS, commands=COMMANDS, seconds=SECONDS,
-           jobs: int = 2, unitree_mujoco: Optional[Path] = None) -> list[Cell]:
+           jobs: int = 2, unitree_mujoco: Optional[Path] = None, profile: Optional[Path] = None) -> list[Cell]:
     """Every cell of worlds x latencies x commands, `jobs` at a time, each job on its own DDS domain."""
     domains = queue.Queue()
     for j in range(jobs):  # 100 apart: clear of the next pids' own_domain, which other rehearsals take
@@ -110,7 +110,7 @@ def matrix(export_dir: Path, worlds=("robot",), latencies=LATENCIES_MS, commands
     def one(cell):
         domain = domains.get()
         try:
-            return run_cell(export_dir, *cell, seconds, domain, unitree_mujoco)
+            return run_cell(export_dir, *cell, seconds, domain, unitree_mujoco, profile)
         finally:
             domains.put(domain)
 

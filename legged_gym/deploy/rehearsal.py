@@ -123,17 +123,19 @@ def own_domain() -> int:
 
 def rehearse(export_dir: Path, command, seconds: float, fault=None, fault_at: float = 2.0, domain=None,
              deploy_args=(), lockstep: bool = False, world: str = "robot", remote: str = "",
-             unitree_mujoco: Optional[Path] = None, latency_ms: float = 0.0) -> Rehearsal:
+             unitree_mujoco: Optional[Path] = None, latency_ms: float = 0.0,
+             profile: Optional[Path] = None) -> Rehearsal:
     """`command` None: deploy_go2 steered by the stand-in's scripted `remote` (remote.py's format); otherwise a
     scripted run at `command`. `world`: the stand-in's (sim2sim.WORLDS). `unitree_mujoco`: a checkout of Unitree's
     simulator, the stand-in instead of go2_dds_sim (no remote, fault or world). `domain`: by default this process's
     own (`own_domain`). The processes are pinned to cores in real time only: lockstep's figures do not depend on
-    it, and concurrent lockstep rehearsals share the cores better unpinned."""
+    it, and concurrent lockstep rehearsals share the cores better unpinned. `profile`: a robot profile's Go2 in
+    either stand-in (its joints; the latency stays `latency_ms`)."""
     domain = own_domain() if domain is None else domain
     cmd = ",".join(str(c) for c in (command if command is not None else [0.0, 0.0, 0.0]))
     pacing = ["--lockstep"] if lockstep else []
     sim_args = ["--policy", str(export_dir), "--domain", str(domain), "--seconds", str(seconds + 120), "--command", cmd,
-                "--latency_ms", str(latency_ms), *pacing]
+                "--latency_ms", str(latency_ms), *pacing, *(["--profile", str(profile)] if profile else [])]
     if unitree_mujoco is not None:
         sim, first = start_stand_in([*sim_args, "--unitree_mujoco", str(unitree_mujoco)], "unitree_mujoco_sim",
                                     pin=not lockstep)

@@ -15,21 +15,24 @@ run whatever the CPU. `latency_ms` (or lockstep): the bridge's lowcmd subscripti
 lowcmd due (`dds_sim.DelayLine`, `latency_ms` after it arrived) to the bridge's own handler, which computes its
 kp and kd terms on the sensors of that step, as a motor driver does.
 
-Changes to the scene, both stated on the first line: the obstacle course in front of the robot is removed (bars
+Changes to the scene, all stated on the first line: the obstacle course in front of the robot is removed (bars
 1.2 m ahead), and the visual meshes are dropped when the checkout lacks them (a snapshot may; collisions are
-primitives, so the physics is the same).
+primitives, so the physics is the same). With a robot profile (`profile.py`) its joints replace the MJCF's
+(damping, friction loss, armature) and its motor strength scales the motors' gear.
 """
 
 import sys
 import threading
 import time
 from pathlib import Path
+from typing import Optional
 
 import mujoco
 import numpy as np
 
 from legged_gym.deploy.dds_sim import DelayLine, Track, await_answer, is_damping
 from legged_gym.deploy.export import start_qpos
+from legged_gym.deploy.profile import joint_values
 from legged_gym.deploy.observation import body_frame
 from legged_gym.deploy.spec import load_spec
 from legged_gym.metrics.summary import Summary
@@ -40,8 +43,8 @@ BRIDGE = Path("simulate_python") / "unitree_sdk2py_bridge.py"
 DT = 0.005  # [s] unitree_mujoco's config.SIMULATE_DT
 
 
-def unitree_scene(checkout: Path) -> tuple[mujoco.MjModel, list[str]]:
-    """Unitree's Go2 scene, flat, and what was changed in it."""
+def unitree_scene(checkout: Path, profile: Optional[dict] = None) -> tuple[mujoco.MjModel, list[str]]:
+    """Unitree's Go2 scene, flat (with a profile: that robot's joints and motors), and what was changed in it."""
     path = Path(checkout) / SCENE
     if not path.is_file() or not (Path(checkout) / BRIDGE).is_file():
         raise ConfigError(f"{checkout} is not a unitree_mujoco checkout (no {SCENE} or {BRIDGE}): "
@@ -59,8 +62,24 @@ def unitree_scene(checkout: Path) -> tuple[mujoco.MjModel, list[str]]:
         for mesh in list(spec.meshes):
             spec.delete(mesh)
         changes.append(f"dropped the visual meshes ({len(missing)} mesh files missing)")
+    if profile is not None:
+        with_profile(spec, profile)
+        changes.append("the profile's joints and motor strength")
     spec.option.timestep = DT
     return spec.compile(), changes
+
+
+def with_profile(spec: mujoco.MjSpec, profile: dict) -> None:
+    """A robot profile's joints on the scene's motor joints, in place: damping, friction loss, armature, and its
+    motor strength as each motor's gear."""
+    names = [actuator.target for actuator in spec.actuators]
+    values = {key: joint_values(profile, names, key) for key in ("damping", "friction_loss", "armature",
+                                                                  "motor_strength")}
+    for i, (name, actuator) in enumerate(zip(names, spec.actuators)):
+        joint = spec.joint(name)
+        joint.damping = [values["damping"][i], 0.0, 0.0]  # viscous only (MuJoCo's damping polynomial)
+        joint.frictionloss, joint.armature = values["friction_loss"][i], values["armature"][i]
+        actuator.gear = [values["motor_strength"][i], 0.0, 0.0, 0.0, 0.0, 0.0]
 
 
 def load_bridge(checkout: Path):
@@ -78,9 +97,9 @@ class UnitreeStandIn:
     """The scene and Unitree's bridge on `domain`, the robot lying in the export's default pose."""
 
     def __init__(self, sdk, checkout: Path, export_dir: Path, domain: int, lockstep: bool = False,
-                 latency_ms: float = 0.0):
+                 latency_ms: float = 0.0, profile: Optional[dict] = None):
         spec = load_spec(export_dir)
-        self.model, self.changes = unitree_scene(checkout)
+        self.model, self.changes = unitree_scene(checkout, profile)
         self.data = mujoco.MjData(self.model)
         names = spec["joint_names"]
         self.qadr = [self.model.joint(n).qposadr[0] for n in names]

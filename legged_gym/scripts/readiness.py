@@ -11,6 +11,8 @@ later. It prints one markdown table per world (walks / falls at / trips at and t
 commanded component over 4-9 s and its error), the verdict, the wall clock and CPU it took, and, last, one
 machine-readable line ("readiness: " and JSON). Exit status 0 when ready (every cell up to 20 ms walks with no
 trigger, within 0.2 m/s at the vx commands), 1 when not; docs/readiness.md says how to read it.
+`--profile <file>` runs every cell on the Go2 a robot profile describes (identify_go2.py): its joints and motor
+strength in both worlds; the latency is still each cell's.
 """
 
 import argparse
@@ -19,6 +21,7 @@ import sys
 import time
 from pathlib import Path
 
+from legged_gym.deploy.profile import load_profile
 from legged_gym.deploy.readiness import (COMMANDS, LATENCIES_MS, REQUIRED_MS, SECONDS, Stopwatch, command_label,
                                          last_line, matrix, table, verdict)
 from legged_gym.deploy.unitree_sim import unitree_scene
@@ -38,6 +41,7 @@ def parse_args(argv=None):
                    metavar="VX,VY,YAW", help="each with one component set")
     p.add_argument("--seconds", type=float, default=SECONDS, help="of policy per cell (simulated)")
     p.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="cells at a time (default: the cores)")
+    p.add_argument("--profile", type=Path, help="a robot profile (identify_go2.py): every cell on that Go2")
     p.add_argument("--out", type=Path, default=None, help="also write the tables, with this command, to this file")
     args = p.parse_args(argv)
     if any(sum(c != 0 for c in cmd) != 1 for cmd in args.commands):
@@ -49,9 +53,10 @@ def parse_args(argv=None):
     return args
 
 
-def report(export_dir: Path, cells, stopwatch: Stopwatch) -> str:
+def report(export_dir: Path, cells, stopwatch: Stopwatch, profile=None) -> str:
     ready, failing = verdict(cells)
-    lines = [f"# Readiness: {export_dir.name}", "", table(cells)]
+    on = f" on the Go2 of {profile}" if profile else ""
+    lines = [f"# Readiness: {export_dir.name}{on}", "", table(cells)]
     if ready:
         lines.append(f"Ready: every cell up to {REQUIRED_MS} ms walks with no trigger, within the vx tolerance.")
     elif not failing:
@@ -68,16 +73,17 @@ def main(argv=None) -> int:
         export_dir = cli.export_dir(args)
         if not (export_dir / "deploy.json").is_file():
             raise ConfigError(f"{export_dir} has no deploy.json: give an exported policy folder (play.py exports one).")
+        profile = load_profile(args.profile) if args.profile else None  # a wrong file fails here, not in every cell
         if args.unitree_mujoco is not None:
-            unitree_scene(args.unitree_mujoco)  # a wrong checkout fails here, not in every cell
+            unitree_scene(args.unitree_mujoco, profile)
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
     worlds = ([] if args.no_stand_in else ["robot"]) + (["unitree"] if args.unitree_mujoco else [])
     stopwatch = Stopwatch()
     cells = matrix(export_dir, worlds, args.latencies, [tuple(c) for c in args.commands], args.seconds, args.jobs,
-                   args.unitree_mujoco)
-    text = report(export_dir, cells, stopwatch)
+                   args.unitree_mujoco, args.profile)
+    text = report(export_dir, cells, stopwatch, args.profile)
     print(text, flush=True)
     if args.out is not None:
         command = " ".join(sys.argv[1:] if argv is None else argv)

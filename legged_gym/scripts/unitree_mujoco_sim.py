@@ -20,7 +20,9 @@ a gamepad in and set unitree_mujoco's config.USE_JOYSTICK.
 step's lowstate once, waits for the lowcmd that answers it, then steps: the same
 run, twice alike, however busy the CPU. `--latency_ms` applies each lowcmd that
 long after it arrived (lockstep: whole physics steps, rounded up), its kp and kd
-terms on the sensors of that moment, as a motor driver does.
+terms on the sensors of that moment, as a motor driver does. `--profile <file>`
+simulates the Go2 a robot profile describes (identify_go2.py): its joints and
+motor strength in Unitree's model, and its latency unless --latency_ms is given.
 """
 
 import argparse
@@ -28,6 +30,7 @@ import signal
 import sys
 from pathlib import Path
 
+from legged_gym.deploy.profile import latency_ms, load_profile
 from legged_gym.deploy.robot_loop import REALTIME_SWITCH_S
 from legged_gym.deploy.unitree import import_sdk
 from legged_gym.deploy.unitree_sim import UnitreeStandIn
@@ -44,18 +47,23 @@ def main(argv=None) -> int:
     p.add_argument("--seconds", type=float, default=60.0, help="how long to run (simulated seconds in lockstep)")
     p.add_argument("--lockstep", action="store_true",
                    help="one physics step per lowcmd, on simulated time (with deploy_go2.py --lockstep)")
-    p.add_argument("--latency_ms", type=float, default=0.0,
-                   help="apply each lowcmd this long after it arrives (lockstep: whole physics steps, rounded up)")
+    p.add_argument("--latency_ms", type=float, default=None,
+                   help="apply each lowcmd this long after it arrives (lockstep: whole physics steps, rounded up); "
+                        "default 0, or the profile's")
+    p.add_argument("--profile", type=Path, help="a robot profile (identify_go2.py): simulate that Go2")
     p.add_argument("--command", type=parse_command, default=[0.0, 0.0, 0.0],
                    help="the command deploy_go2 was given, for the tracking rows of the summary")
     args = p.parse_args(argv)
-    if args.latency_ms < 0:
+    if args.latency_ms is not None and args.latency_ms < 0:
         p.error("--latency_ms is a delay: give 0 or more")
     sys.setswitchinterval(REALTIME_SWITCH_S)
     try:
         export_dir = cli.export_dir(args)
+        profile = load_profile(args.profile) if args.profile else None
+        if args.latency_ms is None:
+            args.latency_ms = latency_ms(profile) if profile else 0.0
         sim = UnitreeStandIn(import_sdk(), args.unitree_mujoco, export_dir, args.domain, args.lockstep,
-                             args.latency_ms)
+                             args.latency_ms, profile)
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2

@@ -94,3 +94,33 @@ def test_readiness_matrix_on_unitree_mujoco_walks_the_robot_policy_at_0_ms(dds):
     [at_once] = matrix(pretrained_policy_dir("go2_sata_robot"), ("unitree",), (0,), (VX,), seconds=5.0, jobs=1,
                        unitree_mujoco=Path(checkout))
     assert at_once.walks and at_once.ready(), at_once
+
+
+def test_readiness_on_a_profile_simulates_that_robot(dds, known_robot, tmp_path):
+    from legged_gym.deploy.profile import write_profile
+    for joint in known_robot["joints"].values():
+        joint["damping"]["value"] = 3.0  # [N m s/rad] a Go2 with stiff joints walks slower than it is told
+    stiff = write_profile(tmp_path / "stiff.json", known_robot)
+    policy = pretrained_policy_dir("go2_sata_robot")
+    [own] = matrix(policy, ("robot",), (0,), (VX,), seconds=5.0, jobs=1)
+    [profiled] = matrix(policy, ("robot",), (0,), (VX,), seconds=5.0, jobs=1, profile=stiff)
+    assert own.walks and profiled.achieved < own.achieved - 0.1, (own, profiled)
+
+
+def test_readiness_script_names_the_fix_for_a_file_that_is_not_a_profile(tmp_path):
+    (tmp_path / "robot.json").write_text("{}")
+    run = subprocess.run([sys.executable, str(SCRIPTS / "readiness.py"), "--pretrained", "go2_sata_robot",
+                          "--profile", str(tmp_path / "robot.json")], capture_output=True, text=True, timeout=120)
+    assert run.returncode == 2 and "is not a robot profile" in run.stderr, run.stderr
+
+
+def test_unitree_mujoco_on_a_profile_has_its_joints_and_motor_strength(known_robot):
+    checkout = os.environ.get("UNITREE_MUJOCO")
+    if not checkout:
+        pytest.skip("set UNITREE_MUJOCO to a unitreerobotics/unitree_mujoco checkout to rehearse against it")
+    from legged_gym.deploy.unitree_sim import unitree_scene
+    model, changes = unitree_scene(Path(checkout), known_robot)
+    calf, hip = model.joint("RR_calf_joint").dofadr[0], model.joint("FL_hip_joint").dofadr[0]
+    assert model.dof_damping[calf] == pytest.approx(0.3) and model.dof_armature[hip] == pytest.approx(0.01)
+    assert model.actuator_gear[model.actuator("FR_hip").id, 0] == pytest.approx(0.8)
+    assert "the profile's joints and motor strength" in changes
