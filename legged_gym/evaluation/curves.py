@@ -25,24 +25,41 @@ def has_events(run: Path) -> bool:
 
 def read_scalars(runs: list, tags=tuple(t for t, _ in PANELS)) -> dict:
     """tag -> (iterations, values) over the folders of one run in order (a run resumed with --resume
-    continues in a new folder); a later folder overwrites the iterations it repeats. Eval/<figure> tags
-    come from the folders' evaluations.csv."""
+    continues in a new folder); a later folder overwrites the iterations it repeats. Scalars some writers
+    store as tensor events are read too. Eval/<figure> tags come from the folders' evaluations.csv."""
     from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+    from tensorboard.util.tensor_util import make_ndarray
     merged = {}
     for run in runs:
-        events = EventAccumulator(str(run), size_guidance={"scalars": 0})
+        events = EventAccumulator(str(run), size_guidance={"scalars": 0, "tensors": 0})
         events.Reload()
-        present = events.Tags()["scalars"]
+        present = events.Tags()
         for tag in tags:
-            if tag in present:
+            if tag in present["scalars"]:
                 merged.setdefault(tag, {}).update((s.step, s.value) for s in events.Scalars(tag))
+            if tag in present["tensors"]:
+                merged.setdefault(tag, {}).update((t.step, float(make_ndarray(t.tensor_proto)))
+                                                  for t in events.Tensors(tag))
         for tag, points in records.as_scalars(run).items():
             if tag in tags:
                 merged.setdefault(tag, {}).update(points)
     return {tag: tuple(map(list, zip(*sorted(points.items())))) for tag, points in merged.items()}
 
 
-def plot(curves_by_run: dict, out: Path, title: str, panels=PANELS) -> None:
+def samples_per_iteration(run: Path) -> int:
+    """Environment steps a PPO iteration of the run collects: robots x steps per rollout (its env.yaml and
+    train.yaml)."""
+    import yaml
+    env, train = (yaml.safe_load((Path(run) / name).read_text()) for name in ("env.yaml", "train.yaml"))
+    return env["env"]["num_envs"] * train["runner"]["num_steps_per_env"]
+
+
+def over_env_steps(curves: dict, samples: int) -> dict:
+    """`read_scalars`' curves with millions of environment steps (after each iteration) as their x."""
+    return {tag: ([(i + 1) * samples / 1e6 for i in x], y) for tag, (x, y) in curves.items()}
+
+
+def plot(curves_by_run: dict, out: Path, title: str, panels=PANELS, xlabel: str = "iteration") -> None:
     """One panel per tag, one line per run (`{label: read_scalars(...)}`); a legend when there are several."""
     import matplotlib
     matplotlib.use("Agg")
@@ -55,7 +72,7 @@ def plot(curves_by_run: dict, out: Path, title: str, panels=PANELS) -> None:
                 iterations, values = curves[tag]
                 ax.plot(iterations, values, label=run, lw=1.0, marker="o" if tag.startswith("Eval/") else None, ms=3)
         ax.set_title(label, fontsize=10)
-        ax.set_xlabel("iteration")
+        ax.set_xlabel(xlabel)
         ax.grid(alpha=0.3)
     if len(curves_by_run) > 1:
         axes[0].legend(fontsize=8)

@@ -12,13 +12,17 @@ other tags, e.g. the action std against the protocol's rough-ground error from
 each folder's evaluations.csv (`evaluate.py --record`):
 
     python legged_gym/scripts/plot_curves.py a=<run> b=<run> --panels Policy/mean_std,Eval/rough_vx_err --out std.png
+
+`--x env_steps` draws them over millions of environment steps (iterations x robots x steps per rollout, from
+each run's env.yaml and train.yaml), for runs that collect different amounts an iteration.
 """
 
 import argparse
 import sys
 from pathlib import Path
 
-from legged_gym.evaluation.curves import PANELS, has_events, panels_of, plot, read_scalars
+from legged_gym.evaluation.curves import (PANELS, has_events, over_env_steps, panels_of, plot, read_scalars,
+                                          samples_per_iteration)
 from legged_gym.utils import cli
 from legged_gym.utils.errors import ConfigError
 
@@ -39,6 +43,7 @@ def main(argv=None) -> int:
     p.add_argument("--out", default="training_curves.png")
     p.add_argument("--panels", help="comma-separated tags to draw instead of the default five, e.g. "
                                     "Policy/mean_std,Eval/rough_vx_err (Eval/: the runs' evaluations.csv)")
+    p.add_argument("--x", choices=("iteration", "env_steps"), default="iteration", help="the x axis")
     args = p.parse_args(argv)
     try:
         groups = runs_by_label(args.runs)
@@ -54,7 +59,15 @@ def main(argv=None) -> int:
     if not any(curves.values()):
         print(f"error: the events hold none of {', '.join(t for t, _ in panels)}.", file=sys.stderr)
         return 2
-    plot(curves, Path(args.out), " vs ".join(groups) if len(groups) > 1 else next(iter(groups)), panels)
+    xlabel = "iteration"
+    if args.x == "env_steps":
+        try:
+            curves = {label: over_env_steps(c, samples_per_iteration(groups[label][0])) for label, c in curves.items()}
+        except OSError as err:
+            print(f"error: --x env_steps reads each run's env.yaml and train.yaml: {err}", file=sys.stderr)
+            return 2
+        xlabel = "environment steps [millions]"
+    plot(curves, Path(args.out), " vs ".join(groups) if len(groups) > 1 else next(iter(groups)), panels, xlabel)
     print(f"Curves: {args.out}")
     return 0
 

@@ -228,6 +228,30 @@ def test_labelled_runs_are_drawn_as_one_curve_each(log_root, tmp_path, capsys):
     assert "label every run" in capsys.readouterr().err
 
 
+def test_learning_curves_over_environment_steps_scale_each_iteration_by_its_samples(log_root, tmp_path):
+    from legged_gym.evaluation.curves import over_env_steps, read_scalars, samples_per_iteration
+    from legged_gym.scripts import plot_curves
+    (run_dir,) = (log_root / "go2_sata").iterdir()
+    assert samples_per_iteration(run_dir) == 16 * 24  # the tiny run's robots x steps per rollout
+    steps = over_env_steps(read_scalars([run_dir]), 384)
+    assert steps["Growth/G"][0] == [384 / 1e6, 768 / 1e6]
+    assert plot_curves.main([str(run_dir), "--x", "env_steps", "--out", str(tmp_path / "steps.png")]) == 0
+
+
+def test_scalars_stored_as_tensor_events_are_read(tmp_path):
+    from torch.utils.tensorboard import SummaryWriter
+    from tensorboard.compat.proto.summary_pb2 import Summary
+    from tensorboard.util.tensor_util import make_tensor_proto
+    from legged_gym.evaluation.curves import read_scalars
+    writer = SummaryWriter(str(tmp_path))
+    for step, value in enumerate((0.5, 0.25)):
+        summary = Summary(value=[Summary.Value(tag="Growth/G", tensor=make_tensor_proto(value),
+                                               metadata={"plugin_data": {"plugin_name": "scalars"}})])
+        writer.file_writer.add_summary(summary, step)
+    writer.close()
+    assert read_scalars([tmp_path], ["Growth/G"]) == {"Growth/G": ([0, 1], [0.5, 0.25])}
+
+
 def test_truncated_checkpoints_are_skipped_or_named(log_root, tmp_path, capsys):
     import shutil
     (run,) = (log_root / "go2_sata").iterdir()
