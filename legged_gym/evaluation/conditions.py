@@ -1,5 +1,5 @@
 """The conditions a policy is evaluated at, as config overrides: deployment, the nominal robot, a fixed latency,
-one Go2 as a robot profile describes it."""
+one Go2 as a robot profile describes it; and the world a fine-tune for that Go2 trains in."""
 
 from legged_gym.deploy.profile import latency_ms, load_profile
 from legged_gym.envs.base.legged_robot_config import SimCfg
@@ -33,10 +33,23 @@ def latency_overrides(ms: float) -> list[str]:
     return [f"latency.substeps=[{d},{d}]"]
 
 
+def _profile_substeps(path) -> int:
+    """Robot profile `path`'s latency to the nearest whole physics substep (the simulation's resolution)."""
+    return round(latency_ms(load_profile(path)) / (SimCfg.dt * 1e3))
+
+
 def profile_overrides(path) -> tuple[list[str], float]:
-    """The Go2 of robot profile `path`: every robot with its fitted joints and its latency, the latency to the
-    nearest whole physics substep (the simulation's resolution); also that latency in ms."""
-    step_ms = SimCfg.dt * 1e3
-    substeps = round(latency_ms(load_profile(path)) / step_ms)
+    """The Go2 of robot profile `path`: every robot with its fitted joints and its latency (to the nearest
+    substep); also that latency in ms."""
+    substeps = _profile_substeps(path)
     return ["domain_rand.joint_dynamics.randomize=false", f"domain_rand.joint_dynamics.profile={path}",
-            f"latency.substeps=[{substeps},{substeps}]"], substeps * step_ms
+            f"latency.substeps=[{substeps},{substeps}]"], substeps * SimCfg.dt * 1e3
+
+
+def profile_training_overrides(path) -> list[str]:
+    """A fine-tune for the Go2 of robot profile `path`: the joint draw centred on its values
+    (`domain_rand.joint_dynamics.profile_spread` about them) and the latency range one substep either side of
+    its latency."""
+    substeps = _profile_substeps(path)
+    return ["domain_rand.joint_dynamics.randomize=true", f"domain_rand.joint_dynamics.profile={path}",
+            f"latency.substeps=[{max(substeps - 1, 0)},{substeps + 1}]"]

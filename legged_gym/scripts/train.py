@@ -10,6 +10,10 @@ into a new run folder and continues the iteration count and the G(t) curve;
 with `--widen` the checkpoint may come from a task whose observation this one's
 extends at its end (go2_sata_robot -> go2_sata_robot_sent): the new inputs
 start with zero weights (learning/warm_start.py).
+`--profile <file>` trains for the Go2 a robot profile describes (identify_go2.py):
+its joints centre the joint randomization and its latency the latency range, for
+a fine-tune, e.g. `--resume --load_run resources/policies/go2_sata_robot/training
+--max_iterations 100` (docs/identification.md).
 Ctrl-C and SIGTERM (a scheduler's preemption) save a checkpoint of the current
 iteration before exiting.
 
@@ -24,11 +28,12 @@ import sys
 import torch
 
 from legged_gym.envs import task_registry
+from legged_gym.evaluation.conditions import profile_training_overrides
 from legged_gym.learning.distributed import (DistributedRunner, StopRequest, TrainingStopped, end_process_group,
                                              ranks_from_env, share_work)
 from legged_gym.learning.warm_start import load_widened
 from legged_gym.utils import cli
-from legged_gym.utils.config import dump_yaml
+from legged_gym.utils.config import apply_overrides, dump_yaml
 from legged_gym.utils.errors import ConfigError
 from legged_gym.utils.memory import retain_freed_memory
 from legged_gym.utils.runs import LOG_ROOT, find_checkpoint, load_checkpoint, new_run_dir, resolve_device
@@ -42,6 +47,7 @@ def parse_args(argv=None):
                    help="with --resume: the checkpoint's observation lacks terms appended to this task's; "
                         "they start with zero weights")
     p.add_argument("--log_root", default=str(LOG_ROOT), help="folder of the experiments (default: logs/ here)")
+    p.add_argument("--profile", help="a robot profile (identify_go2.py): train for that Go2's joints and latency")
     return p.parse_args(argv)
 
 
@@ -49,6 +55,8 @@ def setup(args):
     """Configs, env, run folder and runner; raises ConfigError on user mistakes."""
     env_cfg = task_registry.get_env_cfg(args.task)
     train_cfg = task_registry.get_train_cfg(args.task)
+    if args.profile:  # before the command line's own --set, which may refine it
+        apply_overrides(env_cfg, profile_training_overrides(args.profile))
     cli.apply_args(args, env_cfg, train_cfg)
     ranks = ranks_from_env()
     share_work(ranks, env_cfg, train_cfg, sim_threads_given=args.sim_threads is not None)

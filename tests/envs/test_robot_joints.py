@@ -201,6 +201,16 @@ def test_a_robot_profile_gives_every_robot_its_fitted_joints_by_joint_type(known
     np.testing.assert_allclose(batch.expand("actuator_gear")[:, :, 0], np.tile(0.7 + 0.1 * expected, (3, 1)))
 
 
-def test_a_robot_profile_with_randomized_joints_says_to_turn_the_draw_off(known_robot_file):
-    with pytest.raises(ConfigError, match="randomize=false"):
-        robot_env(f"domain_rand.joint_dynamics.profile={known_robot_file}")
+def test_a_robot_profile_centres_the_joint_draw_on_its_values(known_robot_file):
+    env = robot_env(f"domain_rand.joint_dynamics.profile={known_robot_file}", *LAST_STAGE,
+                    "growth.fixed_G=1.0", num_envs=64)
+    env.reset_idx(torch.arange(64))
+    damping = env.sim.batch.expand("dof_damping")[:, env.sim.dof_adr]
+    by_type = np.array([{"hip": 0.1, "thigh": 0.2, "calf": 0.3}[name.split("_")[1]] for name in env.joint_names])
+    factors = damping / by_type  # one factor per robot, alike on its joints
+    np.testing.assert_allclose(factors, np.repeat(factors[:, :1], 12, axis=1), rtol=1e-5)
+    assert 0.8 <= factors.min() < 0.9 and 1.1 < factors.max() <= 1.2
+    privileged = env.get_observations()["critic"][:, -4:]  # the factors across the spread, 0 to 1
+    assert 0 <= privileged.min() < 0.25 and 0.75 < privileged.max() <= 1
+    with pytest.raises(ConfigError, match="profile_spread"):
+        robot_env(f"domain_rand.joint_dynamics.profile={known_robot_file}", "domain_rand.joint_dynamics.profile_spread=1")

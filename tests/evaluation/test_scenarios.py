@@ -313,3 +313,9 @@ def test_a_profiles_latency_becomes_the_nearest_whole_substep(known_robot, tmp_p
     overrides, ms = profile_overrides(write_profile(tmp_path / "robot.json", known_robot))
     assert "latency.substeps=[2,2]" in overrides and ms == 10.0
     assert "domain_rand.joint_dynamics.randomize=false" in overrides
+
+
+def test_a_fine_tune_for_a_profile_trains_one_substep_either_side_of_its_latency(known_robot_file):
+    from legged_gym.evaluation.conditions import profile_training_overrides
+    overrides = profile_training_overrides(known_robot_file)  # 15 ms: 3 substeps
+    assert "latency.substeps=[2,4]" in overrides and "domain_rand.joint_dynamics.randomize=true" in overrides

@@ -2,6 +2,7 @@
 
 import pytest
 import torch
+import yaml
 from rsl_rl.runners import OnPolicyRunner
 from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
 
@@ -128,3 +129,14 @@ def test_max_iterations_below_one_is_a_clear_error_and_makes_no_run(tmp_path, ca
     assert run(tmp_path, "--max_iterations", value) == 2
     assert "--max_iterations must be at least 1" in capsys.readouterr().err
     assert not (tmp_path / "go2_sata").exists()
+
+
+def test_a_run_for_a_robot_profile_records_it_in_its_config(tmp_path, known_robot_file):
+    argv = ["--task", "go2_sata_robot", "--log_root", str(tmp_path), "--headless", *TINY, "--max_iterations", "1",
+            "--profile", str(known_robot_file)]
+    assert train.main(argv) == 0
+    (run_dir,) = (tmp_path / "go2_sata_robot").iterdir()
+    env_yaml = yaml.safe_load((run_dir / "env.yaml").read_text())
+    assert env_yaml["domain_rand"]["joint_dynamics"]["profile"] == str(known_robot_file)
+    assert env_yaml["latency"]["substeps"] == [2, 4]
+    assert train.main([*argv[:-1], str(tmp_path / "missing.json")]) == 2

@@ -12,6 +12,7 @@ A robot task subclasses this and states its joints, observations and rewards.
 """
 
 import dataclasses
+from typing import Optional
 
 import mujoco
 import numpy as np
@@ -66,8 +67,11 @@ class LeggedRobot:
         # the trained range: where the soft limits lie and beyond which an episode ends (the hard stops too,
         # unless asset.mechanical_stops)
         self.dof_limits = torch.tensor([trained[name] for name in self.joint_names])
-        self.joint_dynamics = torch.from_numpy(np.tile(self.sim.nominal_joint_dynamics(), (self.num_envs, 1))).float()
-        self._profile_joints()
+        # each robot's (damping, friction loss, armature, motor strength) on all joints; with a profile, the
+        # factors on the profile's per-joint values
+        self.profile_joints = self._profile_joints()
+        centre = self.sim.nominal_joint_dynamics() if self.profile_joints is None else np.ones(4)
+        self.joint_dynamics = torch.from_numpy(np.tile(centre, (self.num_envs, 1))).float()
         self._init_buffers(model)
         self.latency_range = self._latency_range(cfg.latency.substeps)
         self.policy_step = 0  # policy steps since the run's first (the latency ramp and the turning stage)
@@ -158,12 +162,17 @@ class LeggedRobot:
 
     def _draw_joint_dynamics(self, env_ids: torch.Tensor) -> None:
         """New joints for robots `env_ids` (`domain_rand.joint_dynamics`): between the MJCF's and a draw over the
-        ranges (the MJCF's itself for a `nominal_share` of them), by G times the share of the ranges' ramp done."""
+        ranges (the MJCF's itself for a `nominal_share` of them), by G times the share of the ranges' ramp done;
+        with a profile, between its values and a draw of factors about them."""
         jd = self.cfg.domain_rand.joint_dynamics
         if not jd.randomize or len(env_ids) == 0:
             return
-        drawn = self._joint_draw(jd, len(env_ids))
-        nominal = torch.from_numpy(self.sim.nominal_joint_dynamics()).float()
+        if self.profile_joints is None:
+            drawn = self._joint_draw(jd, len(env_ids))
+            nominal = torch.from_numpy(self.sim.nominal_joint_dynamics()).float()
+        else:  # factors on the profile's values
+            drawn = 1 + (2 * torch.rand(len(env_ids), 4, generator=self.gen) - 1) * jd.profile_spread
+            nominal = torch.ones(4)
         if not 0 <= jd.nominal_share <= 1:
             raise ConfigError(f"domain_rand.joint_dynamics.nominal_share is a share of the resets, 0 to 1; got "
                               f"{jd.nominal_share}.")
@@ -171,20 +180,26 @@ class LeggedRobot:
             drawn[torch.rand(len(env_ids), generator=self.gen) < jd.nominal_share] = nominal
         opened = self.G * ramp_fraction(self.policy_step, jd.ramp_start_steps, jd.ramp_steps)
         self.joint_dynamics[env_ids] = nominal + (drawn - nominal) * opened
-        self.sim.set_joint_dynamics(env_ids.numpy(), self.joint_dynamics[env_ids].double().numpy())
+        values = self.joint_dynamics[env_ids]
+        if self.profile_joints is not None:
+            values = self.profile_joints[None] * values[:, None, :]
+        self.sim.set_joint_dynamics(env_ids.numpy(), values.double().numpy())
 
-    def _profile_joints(self) -> None:
-        """Every robot on the fitted joints of `domain_rand.joint_dynamics.profile`, when one is given."""
+    def _profile_joints(self) -> Optional[torch.Tensor]:
+        """(njoints, 4) the fitted joints of `domain_rand.joint_dynamics.profile`, when one is given; without the
+        draw, every robot's from now on."""
         jd = self.cfg.domain_rand.joint_dynamics
         if jd.profile is None:
-            return
-        if jd.randomize:
-            raise ConfigError("domain_rand.joint_dynamics.profile gives every robot one Go2's joints: set "
-                              "domain_rand.joint_dynamics.randomize=false with it.")
+            return None
+        if not 0 <= jd.profile_spread < 1:
+            raise ConfigError(f"domain_rand.joint_dynamics.profile_spread is a share of the profile's values, 0 to "
+                              f"below 1; got {jd.profile_spread}.")
         profile = load_profile(jd.profile)
-        per_joint = np.array([joint_values(profile, self.joint_names, q) for q in QUANTITIES]).T  # (njoints, 4)
+        per_joint = np.array([joint_values(profile, self.joint_names, q) for q in QUANTITIES]).T
         per_joint[:, 3] *= self.sim.nominal_joint_dynamics()[3]  # strength: a gain on the MJCF's gear
-        self.sim.set_joint_dynamics(np.arange(self.num_envs), np.repeat(per_joint[None], self.num_envs, axis=0))
+        if not jd.randomize:
+            self.sim.set_joint_dynamics(np.arange(self.num_envs), np.repeat(per_joint[None], self.num_envs, axis=0))
+        return torch.from_numpy(per_joint).float()
 
     def _joint_draw(self, jd, n: int) -> torch.Tensor:
         """n uniform draws of (damping, friction loss, armature, motor strength) over their ranges, the damping

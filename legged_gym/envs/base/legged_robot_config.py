@@ -104,9 +104,12 @@ class JointDynamicsCfg:
     spread. A robot's joint lies between the MJCF's and a draw over the ranges in proportion G, so the range
     grows with capacity as pushes do; at full capacity (evaluation) it is the draw."""
     randomize: bool = False  # False (the paper): every robot has the MJCF's joints
-    # a robot profile (identify_go2.py's JSON): every robot has its fitted joints, per joint type, instead of the
-    # MJCF's; needs randomize false. Its latency is a separate setting (evaluation/conditions.profile_overrides)
+    # a robot profile (identify_go2.py's JSON): its fitted joints, per joint type, instead of the MJCF's. With
+    # randomize false every robot has them; with randomize true they centre the draw: each robot's four
+    # quantities are the profile's x U(1 - profile_spread, 1 + profile_spread), instead of the ranges below. Its
+    # latency is a separate setting (evaluation/conditions.py)
     profile: Optional[str] = None
+    profile_spread: float = 0.2
     damping_range: tuple[float, float] = (0.01, 2.5)  # [N m s/rad]
     # the damping log-uniform (each decade of the range as likely) instead of uniform: the models span two
     # decades (0.01 to about 2), and drawn uniformly four robots in five get over 0.5, where the hand-made

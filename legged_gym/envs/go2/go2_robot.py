@@ -41,6 +41,8 @@ class Go2Robot(LeggedRobot):
                            torch.from_numpy(self.added_mass).float()[:, None])
         jd = self.cfg.domain_rand.joint_dynamics
         ranges = torch.tensor([jd.damping_range, jd.friction_range, jd.armature_range, jd.motor_strength_range])
+        if jd.profile is not None:  # the draw's factors on a profile's values
+            ranges = torch.tensor([[1 - jd.profile_spread, 1 + jd.profile_spread]] * 4)
         self.joint_dynamics_ranges = ranges if jd.randomize else None
         self.history = torch.zeros(self.num_envs, self.cfg.estimator.history_length,
                                    sum(self.observation_size(n) for n in HISTORY_FRAME))
