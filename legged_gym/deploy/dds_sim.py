@@ -4,8 +4,10 @@ loopback interface only, the way Unitree's MuJoCo bridge stands in for the robot
 Its world (`sim2sim.load_world`) is by default the robot as it is built: the mechanical joint ranges, Unitree's
 joint damping and friction loss, Unitree's feet, and the motors' torque-speed envelope (Unitree's URDF:
 `go2.MOTOR_TORQUE` at standstill, falling linearly to 0 at `go2.MOTOR_SPEED` for a torque that drives the joint,
-the full torque for one that brakes it); "training" is the export's own scene, the world the policy was
-trained in (deploy_mujoco's; the lockstep rehearsal's tests compare the two runs step for step there).
+the full torque for one that brakes it); "hung" is that robot on a stand, its base welded in the air and its
+legs in the standing pose, for an identification run (excite_go2.py); "training" is the export's own scene, the
+world the policy was trained in (deploy_mujoco's; the lockstep rehearsal's tests compare the two runs step for
+step there).
 
 Physics runs at the scene's timestep, from the robot lying flat
 (hips +-0.1, thighs 1.45, calves -2.5 rad: SATA's start, and how README asks an
@@ -157,7 +159,7 @@ class DDSStandIn:
         self.model = load_world(export_dir, spec, world, profile)
         self.data = mujoco.MjData(self.model)
         self.dt, self.steps = self.model.opt.timestep, 0  # physics steps since the first lowcmd
-        self._place_robot(spec, lying, settle_s)
+        self._place_robot(spec, lying, settle_s, world)
         self.motors = sdk_motor_index(names)
         self.qadr = np.array([self.model.joint(n).qposadr[0] for n in names])
         self.dadr = np.array([self.model.joint(n).dofadr[0] for n in names])
@@ -165,7 +167,7 @@ class DDSStandIn:
         self.actuators = np.array([actuator_of[self.model.joint(n).id] for n in names])
         self.ctrl_range = self.model.actuator_ctrlrange[self.actuators]
         self.envelope = None  # (torque at standstill, speed of no driving torque) per joint, in the robot world
-        if world == "robot":
+        if world in ("robot", "hung"):
             self.envelope = (np.array(go2.per_joint(names, go2.MOTOR_TORQUE)),
                              np.array(go2.per_joint(names, go2.MOTOR_SPEED)))
         # a profile's robot: its motors' strength, a gain on all they apply (its joints are in the model)
@@ -187,9 +189,11 @@ class DDSStandIn:
         self.stop = threading.Event()
         self._open_channels(domain)
 
-    def _place_robot(self, spec: dict, lying: bool, settle_s: float) -> None:
+    def _place_robot(self, spec: dict, lying: bool, settle_s: float, world: str) -> None:
         names = spec["joint_names"]
-        if lying:
+        if world == "hung":  # on the stand, in the standing pose (the excitation's hold)
+            self.data.qpos[[self.model.joint(n).qposadr[0] for n in names]] = go2.pose(names, go2.STANDING)
+        elif lying:
             self.data.qpos[:] = start_qpos(self.model, names, np.array(go2.pose(names, go2.LYING)))
         else:
             mujoco.mj_resetDataKeyframe(self.model, self.data, self.model.key(spec["start"]["keyframe"]).id)

@@ -6,7 +6,9 @@ model and contacts). "robot": the Go2 as it is built, the DDS stand-in's default
 (deploy.json's `mechanical_joint_limits`), Unitree's joint model (damping 0.1 N m s/rad, friction loss 0.2 N m,
 armature 0.01 kg m^2), Unitree's foot contact (friction 0.4, torsional and rolling, elliptic cones) and its
 motors' torque at standstill as the actuators' range (`go2.MOTOR_TORQUE`: the calf's 45.43 N m, not the MJCF's
-35.55), with the solver converged rather than fast. The robot starts from the scene's `start` keyframe; the
+35.55), with the solver converged rather than fast. "hung": the robot world on a stand, its base held by a weld
+at `go2.HANG_HEIGHT` (its free joint stays, so that the IMU reads the base), the feet free: what a robot's
+identification run meets. The robot starts from the scene's `start` keyframe (hung: the standing pose); the
 sensors are the scene's IMU (orientation, gyroscope, accelerometer) and joint encoders.
 """
 
@@ -29,19 +31,30 @@ from legged_gym.robots import go2
 from legged_gym.utils.errors import ConfigError
 
 
-WORLDS = ("robot", "training")
+WORLDS = ("robot", "training", "hung")
 
 
 def load_world(export_dir: Path, spec: dict, world: str = "training", profile: Optional[dict] = None) -> mujoco.MjModel:
-    """The export's scene as `world` (module docstring); in the robot world, with a robot profile's joints."""
+    """The export's scene as `world` (module docstring); in the robot world or hung, with a robot profile's
+    joints."""
     scene = mujoco.MjSpec.from_file(str(Path(export_dir) / spec["scene"]))
-    if world == "robot":
+    if world in ("robot", "hung"):
         as_built(scene, spec, profile)
+        if world == "hung":
+            hang(scene)
     elif world != "training":
         raise ConfigError(f"world must be one of {WORLDS}, got '{world}'.")
     elif profile is not None:
         raise ConfigError("a robot profile describes a Go2 as built: use the robot world, not the training one.")
     return scene.compile()
+
+
+def hang(scene: mujoco.MjSpec) -> None:
+    """The robot on a stand, in place: its base welded to the world at HANG_HEIGHT, no keyframe."""
+    scene.body("base").pos = [0.0, 0.0, go2.HANG_HEIGHT]
+    for key in list(scene.keys):
+        scene.delete(key)
+    scene.add_equality(type=mujoco.mjtEq.mjEQ_WELD, objtype=mujoco.mjtObj.mjOBJ_BODY, name1="base")
 
 
 def as_built(scene: mujoco.MjSpec, spec: dict, profile: Optional[dict] = None) -> None:

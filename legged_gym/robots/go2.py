@@ -10,6 +10,7 @@ FEET = ("FL_foot", "FR_foot", "RL_foot", "RR_foot")
 LYING = {"hip": 0.1, "thigh": 1.45, "calf": -2.5}  # [rad] SATA's start: lying flat, legs folded
 STANDING = {"hip": 0.1, "thigh": 0.8, "calf": -1.5}  # [rad] standing on the feet (front thighs; legged_gym's)
 REAR_STAND_THIGH = 1.0  # [rad] legged_gym's Go2 stands with its rear thighs further back
+HANG_HEIGHT = 0.6  # [m] the base's on a stand: the feet hang free of anything
 # The paper's numbers, which the SATA tasks train with: its Table III gives a Go1's calf (20.07 rad/s), and the
 # MJCF's calf torque bound is 35.55 N m
 TAU_END = 23.5  # [N m] SATA's full-capacity torque limit, every joint (paper Table III)

@@ -6,8 +6,9 @@
     python legged_gym/scripts/deploy_go2.py --pretrained go2_sata --net lo --seconds 10 --command 1,0,0
 
 Simulates the Go2 as it is built (`--world robot`: its mechanical joint ranges,
-Unitree's joint damping and friction loss and feet), or the export's own scene
-(`--world training`, deploy_mujoco's). Runs in real time until --seconds pass
+Unitree's joint damping and friction loss and feet), that robot hung on a stand
+(`--world hung`, for excite_go2.py), or the export's own scene (`--world
+training`, deploy_mujoco's). Runs in real time until --seconds pass
 or Ctrl-C, then prints what the robot did in play.py's table (`--command` is
 only the reference for its tracking rows). The remote in its lowstate is the
 keyboard (`--keyboard`: w/s a/d q/e move the sticks, space releases them, g

@@ -14,11 +14,12 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from legged_gym.robots.go2 import HANG_HEIGHT
+
 QUANTITIES = ("damping", "friction_loss", "armature", "motor_strength")
 UNITS = {"damping": "N m s/rad", "friction_loss": "N m", "armature": "kg m^2", "motor_strength": "1",
          "latency": "ms"}
 JOINT_TYPES = ("hip", "thigh", "calf")
-HANG_HEIGHT = 0.6  # [m] the base's; the feet hang free of anything
 FIT_DT = 0.001  # [s] the fit's physics step: 5 per 5 ms tick, so that a latency moves the torque by 1/5 tick
 # the soft friction-loss constraint solved to convergence each step, so that a fit's finite differences see
 # the parameters, not the solver's early stop
