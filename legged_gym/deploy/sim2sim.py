@@ -49,12 +49,15 @@ def load_world(export_dir: Path, spec: dict, world: str = "training", profile: O
     return scene.compile()
 
 
-def hang(scene: mujoco.MjSpec) -> None:
-    """The robot on a stand, in place: its base welded to the world at HANG_HEIGHT, no keyframe."""
-    scene.body("base").pos = [0.0, 0.0, go2.HANG_HEIGHT]
+def hang(scene: mujoco.MjSpec, base: str = "base") -> None:
+    """The robot on a stand, in place: its `base` body welded to the world at HANG_HEIGHT, no keyframe. The weld
+    as stiff as the step allows (MuJoCo's default one let a hung Go2 sag 7 cm and roll 4 degrees; this, 1 mm)."""
+    scene.body(base).pos = [0.0, 0.0, go2.HANG_HEIGHT]
     for key in list(scene.keys):
         scene.delete(key)
-    scene.add_equality(type=mujoco.mjtEq.mjEQ_WELD, objtype=mujoco.mjtObj.mjOBJ_BODY, name1="base")
+    weld = scene.add_equality(type=mujoco.mjtEq.mjEQ_WELD, objtype=mujoco.mjtObj.mjOBJ_BODY, name1=base)
+    weld.solref = [2 * scene.option.timestep, 1.0]
+    weld.solimp = [0.998, 0.9999, 0.001, 0.5, 2.0]
 
 
 def as_built(scene: mujoco.MjSpec, spec: dict, profile: Optional[dict] = None) -> None:

@@ -18,7 +18,9 @@ kp and kd terms on the sensors of that step, as a motor driver does.
 Changes to the scene, all stated on the first line: the obstacle course in front of the robot is removed (bars
 1.2 m ahead), and the visual meshes are dropped when the checkout lacks them (a snapshot may; collisions are
 primitives, so the physics is the same). With a robot profile (`profile.py`) its joints replace the MJCF's
-(damping, friction loss, armature) and its motor strength scales the motors' gear.
+(damping, friction loss, armature) and its motor strength scales the motors' gear. Hung (`hung`), the base is
+welded in the air at `go2.HANG_HEIGHT` and the legs start in the standing pose: Unitree's Go2 on a stand, for an
+identification run.
 """
 
 import sys
@@ -33,9 +35,11 @@ import numpy as np
 from legged_gym.deploy.dds_sim import DelayLine, Track, await_answer, is_damping
 from legged_gym.deploy.export import start_qpos
 from legged_gym.deploy.profile import joint_values
+from legged_gym.deploy.sim2sim import hang
 from legged_gym.deploy.observation import body_frame
 from legged_gym.deploy.spec import load_spec
 from legged_gym.metrics.summary import Summary
+from legged_gym.robots import go2
 from legged_gym.utils.errors import ConfigError
 
 SCENE = Path("unitree_robots") / "go2" / "scene.xml"
@@ -43,8 +47,10 @@ BRIDGE = Path("simulate_python") / "unitree_sdk2py_bridge.py"
 DT = 0.005  # [s] unitree_mujoco's config.SIMULATE_DT
 
 
-def unitree_scene(checkout: Path, profile: Optional[dict] = None) -> tuple[mujoco.MjModel, list[str]]:
-    """Unitree's Go2 scene, flat (with a profile: that robot's joints and motors), and what was changed in it."""
+def unitree_scene(checkout: Path, profile: Optional[dict] = None,
+                  hung: bool = False) -> tuple[mujoco.MjModel, list[str]]:
+    """Unitree's Go2 scene, flat (with a profile: that robot's joints and motors; hung: on a stand), and what was
+    changed in it."""
     path = Path(checkout) / SCENE
     if not path.is_file() or not (Path(checkout) / BRIDGE).is_file():
         raise ConfigError(f"{checkout} is not a unitree_mujoco checkout (no {SCENE} or {BRIDGE}): "
@@ -62,10 +68,13 @@ def unitree_scene(checkout: Path, profile: Optional[dict] = None) -> tuple[mujoc
         for mesh in list(spec.meshes):
             spec.delete(mesh)
         changes.append(f"dropped the visual meshes ({len(missing)} mesh files missing)")
+    spec.option.timestep = DT
     if profile is not None:
         with_profile(spec, profile)
         changes.append("the profile's joints and motor strength")
-    spec.option.timestep = DT
+    if hung:
+        hang(spec, "base_link")
+        changes.append(f"the base welded {go2.HANG_HEIGHT:g} m up")
     return spec.compile(), changes
 
 
@@ -97,13 +106,17 @@ class UnitreeStandIn:
     """The scene and Unitree's bridge on `domain`, the robot lying in the export's default pose."""
 
     def __init__(self, sdk, checkout: Path, export_dir: Path, domain: int, lockstep: bool = False,
-                 latency_ms: float = 0.0, profile: Optional[dict] = None):
+                 latency_ms: float = 0.0, profile: Optional[dict] = None, hung: bool = False):
         spec = load_spec(export_dir)
-        self.model, self.changes = unitree_scene(checkout, profile)
+        self.model, self.changes = unitree_scene(checkout, profile, hung)
         self.data = mujoco.MjData(self.model)
         names = spec["joint_names"]
         self.qadr = [self.model.joint(n).qposadr[0] for n in names]
-        self.data.qpos[:] = start_qpos(self.model, names, np.asarray(spec["default_joint_pos"]))
+        if hung:
+            self.data.qpos[2] = go2.HANG_HEIGHT
+            self.data.qpos[self.qadr] = go2.pose(names, go2.STANDING)
+        else:
+            self.data.qpos[:] = start_qpos(self.model, names, np.asarray(spec["default_joint_pos"]))
         mujoco.mj_forward(self.model, self.data)
         sdk.channel.ChannelFactoryInitialize(domain, "lo")
         self.bridge = load_bridge(checkout)(self.model, self.data)

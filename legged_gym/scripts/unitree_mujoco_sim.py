@@ -23,6 +23,8 @@ long after it arrived (lockstep: whole physics steps, rounded up), its kp and kd
 terms on the sensors of that moment, as a motor driver does. `--profile <file>`
 simulates the Go2 a robot profile describes (identify_go2.py): its joints and
 motor strength in Unitree's model, and its latency unless --latency_ms is given.
+`--hung` welds the base in the air, the legs in the standing pose: Unitree's Go2
+on a stand, for excite_go2.py.
 """
 
 import argparse
@@ -51,6 +53,7 @@ def main(argv=None) -> int:
                    help="apply each lowcmd this long after it arrives (lockstep: whole physics steps, rounded up); "
                         "default 0, or the profile's")
     p.add_argument("--profile", type=Path, help="a robot profile (identify_go2.py): simulate that Go2")
+    p.add_argument("--hung", action="store_true", help="the Go2 on a stand, its feet free (for excite_go2.py)")
     p.add_argument("--command", type=parse_command, default=[0.0, 0.0, 0.0],
                    help="the command deploy_go2 was given, for the tracking rows of the summary")
     args = p.parse_args(argv)
@@ -63,7 +66,7 @@ def main(argv=None) -> int:
         if args.latency_ms is None:
             args.latency_ms = latency_ms(profile) if profile else 0.0
         sim = UnitreeStandIn(import_sdk(), args.unitree_mujoco, export_dir, args.domain, args.lockstep,
-                             args.latency_ms, profile)
+                             args.latency_ms, profile, args.hung)
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2

@@ -65,6 +65,35 @@ def test_the_hung_model_has_a_fixed_base_and_the_joints_it_is_given():
     assert model.actuator_gear[layout.actuators, 0] == pytest.approx(np.full(12, 0.9))
 
 
+def _base_after_two_seconds(model: mujoco.MjModel, joint_names) -> np.ndarray:
+    from legged_gym.robots import go2
+    data = mujoco.MjData(model)
+    data.qpos[[model.joint(n).qposadr[0] for n in joint_names]] = go2.pose(joint_names, go2.STANDING)
+    for _ in range(int(2.0 / model.opt.timestep)):
+        mujoco.mj_step(model, data)
+    return data.qpos[:3]
+
+
+def test_the_stand_ins_hung_world_holds_the_base_where_it_hangs():
+    from legged_gym.deploy.sim2sim import load_world
+    from legged_gym.robots.go2 import HANG_HEIGHT
+    base = _base_after_two_seconds(load_world(POLICY, SPEC, "hung"), SPEC["joint_names"])
+    assert np.abs(base - [0.0, 0.0, HANG_HEIGHT]).max() < 0.002, base
+
+
+def test_unitree_mujoco_hung_holds_its_base_where_it_hangs():
+    import os
+    from pathlib import Path
+    checkout = os.environ.get("UNITREE_MUJOCO")
+    if not checkout:
+        pytest.skip("set UNITREE_MUJOCO to a unitreerobotics/unitree_mujoco checkout to rehearse against it")
+    from legged_gym.deploy.unitree_sim import unitree_scene
+    from legged_gym.robots.go2 import HANG_HEIGHT
+    model, changes = unitree_scene(Path(checkout), hung=True)
+    assert np.abs(_base_after_two_seconds(model, SPEC["joint_names"]) - [0.0, 0.0, HANG_HEIGHT]).max() < 0.002
+    assert f"the base welded {HANG_HEIGHT:g} m up" in changes
+
+
 def test_a_log_without_excitation_is_refused(tmp_path):
     log = RunLogWriter(tmp_path / "walk.mcap", run_metadata(POLICY, SPEC))
     for k in range(10):
