@@ -27,7 +27,8 @@ lowcmd is applied that long after it arrived (in lockstep, that many physics
 steps, rounded up), its kp and kd terms on q and dq of the moment it is applied,
 as a motor driver computes them. `profile` (a robot profile, `profile.py`): the robot
 world's joints are that robot's fitted damping, friction loss and armature, and its
-motors apply their fitted strength times what they are asked.
+motors apply their fitted strength times what they are asked. `encoder_noise`
+(`encoders.EncoderNoise`): lowstate's q and dq as a Go2's encoders read them.
 
 Real time, as the robot: a thread publishes lowstate at 500 Hz, and every 5 ms
 of the wall clock a physics step applies the newest lowcmd. Lockstep (`lockstep`,
@@ -53,6 +54,7 @@ import numpy as np
 
 from legged_gym.deploy.spec import load_spec
 from legged_gym.deploy.observation import body_frame, projected_gravity
+from legged_gym.deploy.encoders import EncoderNoise
 from legged_gym.deploy.profile import joint_values
 from legged_gym.deploy.remote import Keyboard, parse_script, scripted_bytes
 from legged_gym.deploy.sim2sim import foot_forces, load_world, read_sensors
@@ -151,7 +153,7 @@ class DDSStandIn:
     def __init__(self, sdk, export_dir: Path, command, domain: int = 0, fault=None, fault_at: float = 2.0,
                  lying: bool = True, settle_s: float = 0.0, lockstep: bool = False, world: str = "robot",
                  remote_script: str = "", keyboard: Optional[Keyboard] = None, latency_ms: float = 0.0,
-                 profile: Optional[dict] = None):
+                 profile: Optional[dict] = None, encoder_noise: Optional[EncoderNoise] = None):
         self.sdk, self.fault, self.fault_at, self.lockstep = sdk, fault, fault_at, lockstep
         self.remote_script, self.keyboard = parse_script(remote_script), keyboard
         spec = load_spec(export_dir)
@@ -174,6 +176,7 @@ class DDSStandIn:
         self.strength = np.ones(len(names)) if profile is None else np.array(joint_values(profile, names,
                                                                                             "motor_strength"))
         self.delay = DelayLine(latency_ms / 1e3)
+        self.encoder_noise, self.rng = encoder_noise, np.random.default_rng(0)
         self.track = Track(self.dt)
         self.feet = [self.model.body(f"{leg}_foot").id for leg in SDK_LEGS]
         self.tilted = False
@@ -255,6 +258,8 @@ class DDSStandIn:
     def _fill_lowstate(self, msg, tick: int) -> None:
         """The reading deploy_mujoco gives its controller (`sim2sim.read_sensors`), in the SDK's motor order."""
         state = read_sensors(self.model, self.data, self.qadr, self.dadr)
+        if self.encoder_noise is not None:
+            state.q, state.qdot = self.encoder_noise.read(state.q, state.qdot, self.rng)
         msg.tick = tick
         msg.imu_state.quaternion = state.quat.tolist()
         msg.imu_state.gyroscope = state.gyro.tolist()

@@ -26,7 +26,8 @@ many physics steps), its kp and kd terms on the joint state of that moment, as a
 motor driver does: a robot's actuation latency, deterministically. `--profile
 <file>` simulates the Go2 a robot profile describes (identify_go2.py writes one):
 its joints' damping, friction loss, armature and motor strength, and, unless
---latency_ms says otherwise, its latency.
+--latency_ms says otherwise, its latency. `--encoder_noise` reads q and dq as a
+Go2's encoders are assumed to (legged_gym/deploy/encoders.py).
 """
 
 import argparse
@@ -38,6 +39,7 @@ import time
 from pathlib import Path
 
 from legged_gym.deploy.dds_sim import FAULTS, DDSStandIn
+from legged_gym.deploy.encoders import EncoderNoise
 from legged_gym.deploy.profile import latency_ms, load_profile
 from legged_gym.deploy.remote import KEYBOARD_HELP, Keyboard
 from legged_gym.deploy.robot_loop import REALTIME_SWITCH_S
@@ -68,6 +70,7 @@ def main(argv=None) -> int:
                    help="apply each lowcmd this long after it arrives (lockstep: whole physics steps, rounded up); "
                         "default 0, or the profile's")
     p.add_argument("--profile", type=Path, help="a robot profile (identify_go2.py): simulate that Go2")
+    p.add_argument("--encoder_noise", action="store_true", help="q and dq with a Go2's encoder noise")
     p.add_argument("--world", choices=WORLDS, default="robot",
                    help="the Go2 as it is built (default), or the export's training scene")
     remote = p.add_mutually_exclusive_group()
@@ -85,7 +88,8 @@ def main(argv=None) -> int:
         sim = DDSStandIn(import_sdk(), export_dir, args.command, args.domain, args.fault, args.fault_at,
                          lying=args.start == "lying", settle_s=args.settle_s, lockstep=args.lockstep,
                          world=args.world, remote_script=args.remote, keyboard=keyboard,
-                         latency_ms=latency, profile=profile)
+                         latency_ms=latency, profile=profile,
+                         encoder_noise=EncoderNoise() if args.encoder_noise else None)
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
@@ -93,7 +97,8 @@ def main(argv=None) -> int:
         signal.signal(sig, lambda *_: sim.stop.set())
     print(f"go2_dds_sim: {export_dir} on lo, domain {args.domain}, {args.world} world"
           f"{', lockstep' if args.lockstep else ''}, lowcmd applied {latency:g} ms late"
-          f"{f', the robot of {args.profile}' if profile else ''}", flush=True)
+          f"{f', the robot of {args.profile}' if profile else ''}"
+          f"{', encoder noise' if args.encoder_noise else ''}", flush=True)
     if keyboard is not None:
         print(KEYBOARD_HELP, flush=True)
         threading.Thread(target=read_keys, args=(keyboard, sim.stop), daemon=True).start()

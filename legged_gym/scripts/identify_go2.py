@@ -17,7 +17,7 @@ from pathlib import Path
 from legged_gym.deploy.identify.fit import CHUNK_S, HOLDOUT_S, MAX_ITER, fit
 from legged_gym.deploy.identify.report import figure, profile_of, table
 from legged_gym.deploy.identify.stand_log import read_stand_log
-from legged_gym.deploy.identify.synthetic import EncoderNoise
+from legged_gym.deploy.encoders import EncoderNoise
 from legged_gym.deploy.profile import write_profile
 from legged_gym.utils.errors import ConfigError
 

@@ -134,10 +134,12 @@ def test_the_fit_recovers_the_latency_and_predicts_the_held_out_seconds(syntheti
 
 def test_the_whole_path_over_dds_on_the_hung_stand_in(sdk, tmp_path, capsys):
     from legged_gym.deploy.dds_sim import DDSStandIn
+    from legged_gym.deploy.encoders import EncoderNoise
     from legged_gym.deploy.rehearsal import own_domain
     from legged_gym.deploy.unitree import Go2Link
     domain = own_domain()
-    sim = DDSStandIn(sdk, POLICY, [0.0, 0.0, 0.0], domain=domain, lockstep=True, world="hung")
+    sim = DDSStandIn(sdk, POLICY, [0.0, 0.0, 0.0], domain=domain, lockstep=True, world="hung",
+                     encoder_noise=EncoderNoise())
     threading.Thread(target=sim.run, args=(60.0,), daemon=True).start()
     link = Go2Link(sdk, SPEC["joint_names"], "lo", domain)
     log = RunLogWriter(tmp_path / "stand.mcap", run_metadata(POLICY, SPEC))

@@ -30,10 +30,10 @@ import numpy as np
 from mujoco import sysid
 from tqdm import tqdm
 
+from legged_gym.deploy.encoders import EncoderNoise
 from legged_gym.deploy.identify.model import (FIT_DT, JOINT_TYPES, QUANTITIES, JointModel, Layout,
                                               hung_spec, set_joint_values)
 from legged_gym.deploy.identify.stand_log import StandLog
-from legged_gym.deploy.identify.synthetic import EncoderNoise
 from legged_gym.deploy.spec import trained_latency_ms
 
 CHUNK_S = 0.5

@@ -8,19 +8,18 @@ reads the encoders (the true state plus noise, quantized), computes the excitati
 the motors apply it `latency_s` later (rounded to the physics step), scaled by the motor strength, until the
 next command lands.
 
-Encoder noise (`EncoderNoise`), an assumption, not a measurement: the Go2's joint encoder resolves
-2 pi / (2^15 x 6.33) = 3.0e-5 rad (a 15-bit encoder on the rotor, a 6.33:1 gear), read with white noise of
-1e-4 rad; the driver's velocity, a filtered difference of that encoder, with white noise of 0.05 rad/s.
+Encoder noise: `encoders.EncoderNoise`, the Go2's encoders as assumed.
 """
 
 import json
-from dataclasses import asdict, dataclass
+from dataclasses import asdict
 from pathlib import Path
 
 import mujoco
 import numpy as np
 from tqdm import tqdm
 
+from legged_gym.deploy.encoders import EncoderNoise
 from legged_gym.deploy.identify.excitation import Excitation, ExcitationCfg
 from legged_gym.deploy.identify.model import FIT_DT, JointModel, Layout, apply, hung_spec
 from legged_gym.deploy.run_log import RunLogWriter, run_metadata
@@ -28,19 +27,6 @@ from legged_gym.deploy.spec import load_spec
 
 SIM_DT = FIT_DT
 EXCITE_MODE = "excite"  # the run log's `mode` while the excitation runs
-
-
-@dataclass
-class EncoderNoise:
-    q_resolution: float = 2 * np.pi / (2 ** 15 * 6.33)  # [rad]
-    q_std: float = 1e-4  # [rad]
-    dq_std: float = 0.05  # [rad/s]
-
-    def read(self, q: np.ndarray, dq: np.ndarray, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
-        q = q + rng.normal(0.0, self.q_std, q.shape)
-        if self.q_resolution > 0:
-            q = np.round(q / self.q_resolution) * self.q_resolution
-        return q, dq + rng.normal(0.0, self.dq_std, dq.shape)
 
 
 def hung_robot(export_dir: Path, spec: dict, joints: JointModel) -> tuple[mujoco.MjModel, Layout]:
