@@ -60,6 +60,15 @@ def hang(scene: mujoco.MjSpec, base: str = "base") -> None:
     weld.solimp = [0.998, 0.9999, 0.001, 0.5, 2.0]
 
 
+def set_joints(scene: mujoco.MjSpec, names, joints: dict) -> None:
+    """Joints `names` of the scene get `joints`' "damping", "friction_loss" and "armature" (one value per name),
+    in place."""
+    for i, name in enumerate(names):
+        joint = scene.joint(name)
+        joint.damping = [joints["damping"][i], 0.0, 0.0]  # viscous only (MuJoCo's damping polynomial)
+        joint.frictionloss, joint.armature = joints["friction_loss"][i], joints["armature"][i]
+
+
 def as_built(scene: mujoco.MjSpec, spec: dict, profile: Optional[dict] = None) -> None:
     """The Go2 as it is built, in place: mechanical stops, Unitree's joints (or a profile's: one robot's fitted
     damping, friction loss and armature), feet and motors, a converged solver."""
@@ -70,11 +79,9 @@ def as_built(scene: mujoco.MjSpec, spec: dict, profile: Optional[dict] = None) -
     unitree = {key: [go2.UNITREE_JOINT[field]] * len(names)
                for key, field in (("damping", "damping"), ("friction_loss", "frictionloss"), ("armature", "armature"))}
     joints = unitree if profile is None else {key: joint_values(profile, names, key) for key in unitree}
-    for i, (name, limits) in enumerate(zip(names, spec["mechanical_joint_limits"])):
-        joint = scene.joint(name)
-        joint.range = list(limits)
-        joint.damping = [joints["damping"][i], 0.0, 0.0]  # viscous only (MuJoCo's damping polynomial)
-        joint.frictionloss, joint.armature = joints["friction_loss"][i], joints["armature"][i]
+    set_joints(scene, names, joints)
+    for name, limits in zip(names, spec["mechanical_joint_limits"]):
+        scene.joint(name).range = list(limits)
     for actuator in scene.actuators:
         bound = go2.per_joint([actuator.target], go2.MOTOR_TORQUE)[0]
         actuator.ctrlrange = [-bound, bound]

@@ -35,7 +35,7 @@ import numpy as np
 from legged_gym.deploy.dds_sim import DelayLine, Track, await_answer, is_damping
 from legged_gym.deploy.export import start_qpos
 from legged_gym.deploy.profile import joint_values
-from legged_gym.deploy.sim2sim import hang
+from legged_gym.deploy.sim2sim import hang, set_joints
 from legged_gym.deploy.observation import body_frame
 from legged_gym.deploy.spec import load_spec
 from legged_gym.metrics.summary import Summary
@@ -84,11 +84,9 @@ def with_profile(spec: mujoco.MjSpec, profile: dict) -> None:
     names = [actuator.target for actuator in spec.actuators]
     values = {key: joint_values(profile, names, key) for key in ("damping", "friction_loss", "armature",
                                                                   "motor_strength")}
-    for i, (name, actuator) in enumerate(zip(names, spec.actuators)):
-        joint = spec.joint(name)
-        joint.damping = [values["damping"][i], 0.0, 0.0]  # viscous only (MuJoCo's damping polynomial)
-        joint.frictionloss, joint.armature = values["friction_loss"][i], values["armature"][i]
-        actuator.gear = [values["motor_strength"][i], 0.0, 0.0, 0.0, 0.0, 0.0]
+    set_joints(spec, names, values)
+    for strength, actuator in zip(values["motor_strength"], spec.actuators):
+        actuator.gear = [strength, 0.0, 0.0, 0.0, 0.0, 0.0]
 
 
 def load_bridge(checkout: Path):

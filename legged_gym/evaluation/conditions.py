@@ -41,9 +41,9 @@ def _profile_substeps(path) -> int:
 def profile_overrides(path) -> tuple[list[str], float]:
     """The Go2 of robot profile `path`: every robot with its fitted joints and its latency (to the nearest
     substep); also that latency in ms."""
-    substeps = _profile_substeps(path)
+    ms = _profile_substeps(path) * SimCfg.dt * 1e3
     return ["domain_rand.joint_dynamics.randomize=false", f"domain_rand.joint_dynamics.profile={path}",
-            f"latency.substeps=[{substeps},{substeps}]"], substeps * SimCfg.dt * 1e3
+            *latency_overrides(ms)], ms
 
 
 def profile_training_overrides(path) -> list[str]:
