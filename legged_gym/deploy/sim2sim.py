@@ -60,6 +60,28 @@ def hang(scene: mujoco.MjSpec, base: str = "base") -> None:
     weld.solimp = [0.998, 0.9999, 0.001, 0.5, 2.0]
 
 
+def free_base(scene: mujoco.MjSpec):
+    """The body on the scene's free joint: the robot's base, whatever the MJCF names it."""
+    bodies = [j.parent for j in scene.joints if j.type == mujoco.mjtJoint.mjJNT_FREE]
+    if len(bodies) != 1:
+        raise ConfigError(f"the scene has {len(bodies)} free joints, not one: give the MJCF of one floating-base Go2.")
+    return bodies[0]
+
+
+def drop_missing_meshes(scene: mujoco.MjSpec, scene_file: Path) -> int:
+    """Every mesh geom and mesh out of the scene, in place, when any mesh file is missing (a snapshot of a
+    checkout may lack its large meshes); the number missing. For MJCFs whose collisions are primitives and
+    whose masses are stated, the physics is the same."""
+    folder = Path(scene_file).parent / scene.meshdir
+    missing = [m for m in scene.meshes if not (folder / m.file).is_file()]
+    if missing:
+        for geom in [g for g in scene.geoms if g.type == mujoco.mjtGeom.mjGEOM_MESH]:
+            scene.delete(geom)
+        for mesh in list(scene.meshes):
+            scene.delete(mesh)
+    return len(missing)
+
+
 def set_joints(scene: mujoco.MjSpec, names, joints: dict) -> None:
     """Joints `names` of the scene get `joints`' "damping", "friction_loss" and "armature" (one value per name),
     in place."""

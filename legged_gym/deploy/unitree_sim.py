@@ -35,7 +35,7 @@ import numpy as np
 from legged_gym.deploy.dds_sim import DelayLine, Track, await_answer, is_damping
 from legged_gym.deploy.export import start_qpos
 from legged_gym.deploy.profile import joint_values
-from legged_gym.deploy.sim2sim import hang, set_joints
+from legged_gym.deploy.sim2sim import drop_missing_meshes, free_base, hang, set_joints
 from legged_gym.deploy.observation import body_frame
 from legged_gym.deploy.spec import load_spec
 from legged_gym.metrics.summary import Summary
@@ -61,19 +61,15 @@ def unitree_scene(checkout: Path, profile: Optional[dict] = None,
     for geom in obstacles:
         spec.delete(geom)
     changes.append(f"removed the {len(obstacles)} obstacles in front of the robot")
-    missing = [m for m in spec.meshes if not (path.parent / spec.meshdir / m.file).is_file()]
+    missing = drop_missing_meshes(spec, path)
     if missing:
-        for geom in [g for g in spec.geoms if g.type == mujoco.mjtGeom.mjGEOM_MESH]:
-            spec.delete(geom)
-        for mesh in list(spec.meshes):
-            spec.delete(mesh)
-        changes.append(f"dropped the visual meshes ({len(missing)} mesh files missing)")
+        changes.append(f"dropped the visual meshes ({missing} mesh files missing)")
     spec.option.timestep = DT
     if profile is not None:
         with_profile(spec, profile)
         changes.append("the profile's joints and motor strength")
     if hung:
-        hang(spec, "base_link")
+        hang(spec, free_base(spec).name)
         changes.append(f"the base welded {go2.HANG_HEIGHT:g} m up")
     return spec.compile(), changes
 

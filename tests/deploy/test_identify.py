@@ -10,7 +10,7 @@ import pytest
 
 from legged_gym.deploy.identify import fit as identify_fit
 from legged_gym.deploy.identify.excitation import Excitation, ExcitationCfg, carries_weight
-from legged_gym.deploy.identify.model import JointModel, Layout, apply, hung_spec
+from legged_gym.deploy.identify.model import JointModel, Layout, apply, export_scene, hung_spec
 from legged_gym.deploy.identify.stand import excite, refuse_unless_hung
 from legged_gym.deploy.identify.stand_log import read_stand_log
 from legged_gym.deploy.identify.synthetic import simulate_run
@@ -57,7 +57,7 @@ def test_it_refuses_to_start_when_the_feet_carry_weight():
 
 
 def test_the_hung_model_has_a_fixed_base_and_the_joints_it_is_given():
-    model = apply(hung_spec(POLICY, SPEC), SPEC["joint_names"], TRUTH).compile()
+    model = apply(hung_spec(export_scene(POLICY, SPEC)), SPEC["joint_names"], TRUTH).compile()
     layout = Layout.of(model, SPEC["joint_names"])
     assert model.nq == model.nv == model.nu == 12 and model.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_CONTACT
     assert model.dof_damping[layout.dadr] == pytest.approx(np.full(12, 0.8))

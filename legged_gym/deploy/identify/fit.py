@@ -1,6 +1,6 @@
 """Fit a hung Go2's joints and latency to an excitation log with `mujoco.sysid`.
 
-The model: the export's Go2 hung (`model.hung_spec`), its joint model per joint type as `sysid.Parameter`s whose
+The model: the export's Go2 (or another MJCF of it, `--model`) hung (`model.hung_spec`), its joint model per joint type as `sysid.Parameter`s whose
 modifiers write the MjSpec, and the loop's latency, which the rollout applies to the logged torque. The log is
 cut into CHUNK_S pieces; each is replayed open loop from its measured first state with the torque the robot
 requested (the soft hold's feedback is in it), delayed and averaged over each physics step so that the
@@ -22,6 +22,8 @@ import io
 import os
 import time
 from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Optional
 
 import mujoco
 import mujoco.minimize
@@ -32,9 +34,10 @@ from tqdm import tqdm
 
 from legged_gym.deploy.encoders import EncoderNoise
 from legged_gym.deploy.identify.model import (FIT_DT, JOINT_TYPES, QUANTITIES, JointModel, Layout,
-                                              hung_spec, set_joint_values)
+                                              export_scene, hung_spec, set_joint_values)
 from legged_gym.deploy.identify.stand_log import StandLog
 from legged_gym.deploy.spec import trained_latency_ms
+from legged_gym.utils.errors import ConfigError
 
 CHUNK_S = 0.5
 HOLDOUT_S = 12.0
@@ -112,13 +115,19 @@ class Problem:
     scene: mujoco.MjSpec
     layout: Layout
     cuts: Chunks
+    dt: float = FIT_DT
     threads: int = field(default_factory=lambda: os.cpu_count() or 1)
 
     @classmethod
-    def of(cls, log: StandLog, noise: EncoderNoise, chunk_s: float = CHUNK_S, holdout_s: float = HOLDOUT_S):
-        scene = hung_spec(log.export_dir, log.spec, FIT_DT)
+    def of(cls, log: StandLog, noise: EncoderNoise, chunk_s: float, holdout_s: float, model: Path, dt: float):
+        scene = hung_spec(model, dt)
+        motors = {a.target for a in scene.actuators}
+        missing = [n for n in log.spec["joint_names"] if scene.joint(n) is None or n not in motors]
+        if missing:
+            raise ConfigError(f"{model} has no joint with a motor named {', '.join(missing)}: give an MJCF of the Go2 "
+                              "with deploy.json's joint names.")
         return cls(log, noise, scene, Layout.of(scene.compile(), log.spec["joint_names"]),
-                   chunks(log, chunk_s, holdout_s))
+                   chunks(log, chunk_s, holdout_s), dt)
 
     @property
     def q_scale(self) -> float:
@@ -138,7 +147,7 @@ class Problem:
 
     @property
     def steps(self) -> int:
-        return int(round(self.cuts.ticks * self.log.tick_dt / FIT_DT))
+        return int(round(self.cuts.ticks * self.log.tick_dt / self.dt))
 
     def trajectories(self, starts: np.ndarray) -> list:
         model, log, n = self.scene.compile(), self.log, self.cuts.ticks
@@ -158,7 +167,7 @@ class Problem:
 
     def rollout_fn(self, starts: np.ndarray):
         """sysid's custom rollout: each finite-difference column's latency applied to the logged torque."""
-        log, h, steps, act = self.log, FIT_DT, self.steps, self.layout.actuators
+        log, h, steps, act = self.log, self.dt, self.steps, self.layout.actuators
         chunk_t = log.t[starts]
 
         def rollout(models, datas, control_signal, initial_states, param_dicts, **_):
@@ -241,6 +250,8 @@ class FitResult:
     chunk_s: float
     holdout_s: float
     widening: np.ndarray  # per parameter, the intervals' factor for the errors' correlation within a chunk
+    model: Path  # the MJCF whose links the fit's joints move
+    dt: float  # [s] its physics step in the replays
 
     def estimate(self, name: str) -> Estimate:
         return next(e for e in self.estimates if e.name == name)
@@ -328,9 +339,13 @@ def default_model(spec: dict) -> JointModel:
 
 
 def fit(log: StandLog, noise: EncoderNoise = EncoderNoise(), chunk_s: float = CHUNK_S,
-        holdout_s: float = HOLDOUT_S, max_iter: int = MAX_ITER, progress: bool = True) -> FitResult:
+        holdout_s: float = HOLDOUT_S, max_iter: int = MAX_ITER, progress: bool = True,
+        model: Optional[Path] = None, dt: float = FIT_DT) -> FitResult:
+    """The log's joints and latency on `model`'s links (default: the export's scene), its physics stepped at `dt`
+    (a simulator's log: its own step)."""
     started = time.monotonic()
-    problem = Problem.of(log, noise, chunk_s, holdout_s)
+    model = Path(model or export_scene(log.export_dir, log.spec))
+    problem = Problem.of(log, noise, chunk_s, holdout_s, model, dt)
     default = default_model(log.spec)
     initial = parameters(log.spec, default).move_off_bounds()  # a start at a bound can stall there
     bar, stage = progress_bar(max_iter + FINE_ITER, progress)
@@ -346,4 +361,4 @@ def fit(log: StandLog, noise: EncoderNoise = EncoderNoise(), chunk_s: float = CH
     fitted = joint_model(params)
     residuals, trajectories = heldout(problem, default, fitted)
     return FitResult(estimates, residuals, fitted, default, trajectories, iterations,
-                     time.monotonic() - started, chunk_s, holdout_s, widening)
+                     time.monotonic() - started, chunk_s, holdout_s, widening, model, dt)

@@ -14,6 +14,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from legged_gym.deploy.sim2sim import drop_missing_meshes, free_base
 from legged_gym.robots.go2 import HANG_HEIGHT
 
 QUANTITIES = ("damping", "friction_loss", "armature", "motor_strength")
@@ -53,10 +54,12 @@ def groups(joint_names) -> dict:
     return {t: [n for n in joint_names if joint_type(n) == t] for t in JOINT_TYPES}
 
 
-def hung_spec(export_dir: Path, spec: dict, timestep: float = FIT_DT) -> mujoco.MjSpec:
-    """The export's Go2 hung: base fixed at HANG_HEIGHT, no contacts, no keyframe or sensor (a fit reads the state)."""
-    scene = mujoco.MjSpec.from_file(str(Path(export_dir) / spec["scene"]))
-    base = scene.body("base")
+def hung_spec(scene_file: Path, timestep: float = FIT_DT) -> mujoco.MjSpec:
+    """The Go2 of `scene_file` (an export's scene.xml, or another MJCF of the robot with the same joint names)
+    hung: base fixed at HANG_HEIGHT, no contacts, no keyframe or sensor (a fit reads the state)."""
+    scene = mujoco.MjSpec.from_file(str(scene_file))
+    drop_missing_meshes(scene, scene_file)
+    base = free_base(scene)
     scene.delete(base.first_joint())
     base.pos = [0.0, 0.0, HANG_HEIGHT]
     for element in [*scene.keys, *scene.sensors]:
@@ -66,6 +69,10 @@ def hung_spec(export_dir: Path, spec: dict, timestep: float = FIT_DT) -> mujoco.
     scene.option.iterations, scene.option.ls_iterations = SOLVER_ITERATIONS, SOLVER_ITERATIONS
     scene.option.tolerance = SOLVER_TOLERANCE
     return scene
+
+
+def export_scene(export_dir: Path, spec: dict) -> Path:
+    return Path(export_dir) / spec["scene"]
 
 
 def set_joint_values(scene: mujoco.MjSpec, joint_names, kind: str, quantity: str, value: float) -> None:

@@ -21,7 +21,7 @@ from tqdm import tqdm
 
 from legged_gym.deploy.encoders import EncoderNoise
 from legged_gym.deploy.identify.excitation import Excitation, ExcitationCfg
-from legged_gym.deploy.identify.model import FIT_DT, JointModel, Layout, apply, hung_spec
+from legged_gym.deploy.identify.model import FIT_DT, JointModel, Layout, apply, export_scene, hung_spec
 from legged_gym.deploy.run_log import RunLogWriter, run_metadata
 from legged_gym.deploy.spec import load_spec
 
@@ -30,7 +30,7 @@ EXCITE_MODE = "excite"  # the run log's `mode` while the excitation runs
 
 
 def hung_robot(export_dir: Path, spec: dict, joints: JointModel) -> tuple[mujoco.MjModel, Layout]:
-    model = apply(hung_spec(export_dir, spec, SIM_DT), spec["joint_names"], joints).compile()
+    model = apply(hung_spec(export_scene(export_dir, spec), SIM_DT), spec["joint_names"], joints).compile()
     return model, Layout.of(model, spec["joint_names"])
 
 
