@@ -155,3 +155,44 @@ def test_the_whole_path_over_dds_on_the_hung_stand_in(sdk, tmp_path, capsys):
     assert code == 0 and "latency" in out and (tmp_path / "stand.json").is_file() and (tmp_path / "stand.png").is_file()
     ratio = float(out.split("weighted residual x ")[1].split()[0])
     assert ratio <= 0.5  # the stand-in's Unitree joints predict its held-out seconds better than the default
+
+
+def test_the_whole_path_over_dds_on_unitree_mujoco_recovers_its_robot(sdk, known_robot, known_robot_file, tmp_path,
+                                                                       capsys):
+    """Unitree's simulator hung with a known robot's joints, 10 s of excitation in lockstep, the fit on Unitree's
+    MJCF at its own 5 ms step. The loop's latency there: the profile's, plus the bridge's lowstate one step stale."""
+    import json
+    import os
+    import signal
+    from pathlib import Path
+    from legged_gym.deploy.rehearsal import own_domain, start_stand_in
+    from legged_gym.deploy.unitree import Go2Link
+    from legged_gym.deploy.unitree_sim import DT, SCENE
+    checkout = os.environ.get("UNITREE_MUJOCO")
+    if not checkout:
+        pytest.skip("set UNITREE_MUJOCO to a unitreerobotics/unitree_mujoco checkout to rehearse against it")
+    domain = own_domain()
+    sim, _ = start_stand_in(["--unitree_mujoco", checkout, "--policy", str(POLICY), "--domain", str(domain),
+                             "--hung", "--lockstep", "--profile", str(known_robot_file), "--seconds", "60"],
+                            "unitree_mujoco_sim", pin=False)
+    log = RunLogWriter(tmp_path / "stand.mcap", run_metadata(POLICY, SPEC))
+    try:
+        link = Go2Link(sdk, SPEC["joint_names"], "lo", domain)
+        result = excite(link, SafetyLayer(SafetyCfg(), SPEC), Excitation(ExcitationCfg(seconds=10.0), SPEC), log,
+                        threading.Event(), SPEC["control"]["sim_dt"], lockstep=True, progress=False)
+    finally:
+        log.close()
+        sim.send_signal(signal.SIGINT)
+        sim.communicate(timeout=30)
+    assert result.reason is None and result.excited_s >= 9.9
+    code = identify_go2.main([str(tmp_path / "stand.mcap"), "--model", str(Path(checkout) / SCENE),
+                              "--fit_dt", str(DT), "--holdout_s", "2.5"])
+    capsys.readouterr()
+    fitted = json.loads((tmp_path / "stand.json").read_text())
+    assert code == 0 and fitted["fit"]["heldout_rms"]["weighted_ratio"] <= 0.5
+    for kind, values in known_robot["joints"].items():
+        for quantity, tolerance in (("damping", 0.10), ("friction_loss", 0.10), ("motor_strength", 0.10),
+                                    ("armature", 0.25)):
+            true, got = values[quantity]["value"], fitted["joints"][kind][quantity]["value"]
+            assert abs(got - true) <= tolerance * true, (kind, quantity, got, true)
+    assert abs(fitted["latency"]["value"] - (known_robot["latency"]["value"] + DT * 1e3)) <= 2.5
