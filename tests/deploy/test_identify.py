@@ -110,11 +110,26 @@ def test_an_estimate_at_its_bound_or_with_a_wide_interval_is_not_identified():
 
 
 @pytest.fixture(scope="module")
-def synthetic_fit(tmp_path_factory):
-    """10 s of excitation on the synthetic robot TRUTH, with the encoders' noise; 2.5 s held out."""
-    path = simulate_run(POLICY, TRUTH, tmp_path_factory.mktemp("identify") / "synthetic.mcap",
+def synthetic_log(tmp_path_factory):
+    """10 s of excitation on the synthetic robot TRUTH, with the encoders' noise."""
+    return simulate_run(POLICY, TRUTH, tmp_path_factory.mktemp("identify") / "synthetic.mcap",
                         ExcitationCfg(seconds=10.0), seed=3)
-    return identify_fit.fit(read_stand_log(path), holdout_s=2.5, progress=False)
+
+
+@pytest.fixture(scope="module")
+def synthetic_fit(synthetic_log):
+    """The fit of `synthetic_log`, 2.5 s held out."""
+    return identify_fit.fit(read_stand_log(synthetic_log), holdout_s=2.5, progress=False)
+
+
+def test_a_model_without_the_exports_joints_gets_a_one_line_error(synthetic_log, tmp_path, capsys):
+    other = tmp_path / "arm.xml"
+    other.write_text('<mujoco><worldbody><body name="base"><freejoint/><geom size="0.1"/>'
+                     '<body name="link"><joint name="elbow"/><geom size="0.05"/></body></body></worldbody>'
+                     '<actuator><motor joint="elbow"/></actuator></mujoco>')
+    assert identify_go2.main([str(synthetic_log), "--model", str(other)]) == 2
+    err = capsys.readouterr().err
+    assert "has no joint with a motor named FL_hip_joint" in err and len(err.strip().splitlines()) == 1
 
 
 @pytest.mark.parametrize("quantity, tolerance", [("damping", 0.10), ("friction_loss", 0.10),
