@@ -32,8 +32,8 @@ def parse_args(argv=None):
     p.add_argument("--profile", type=Path, help="where to write the profile (default: beside the log, .json)")
     p.add_argument("--figure", type=Path, help="the trajectory figure (default: beside the log, .png)")
     p.add_argument("--fit_dt", type=float, default=FIT_DT,
-                   help="[s] the physics step of the fit's replays (a robot's log: the default; a simulator's: its own step, "
-                        "to fit its numbers without its discretization)")
+                   help="[s] the physics step of the fit's replays (a robot's log: the default; a simulator's: "
+                        "its own step, to fit its numbers without its discretization)")
     p.add_argument("--holdout_s", type=float, default=HOLDOUT_S, help="the log's last seconds, never fitted")
     p.add_argument("--chunk_s", type=float, default=CHUNK_S, help="each replay's length from a measured state")
     d = EncoderNoise()

@@ -1,8 +1,8 @@
 """Fit a hung Go2's joints and latency to an excitation log with `mujoco.sysid`.
 
-The model: the export's Go2 (or another MJCF of it, `--model`) hung (`model.hung_spec`), its joint model per joint type as `sysid.Parameter`s whose
-modifiers write the MjSpec, and the loop's latency, which the rollout applies to the logged torque. The log is
-cut into CHUNK_S pieces; each is replayed open loop from its measured first state with the torque the robot
+The model: the export's Go2 (or another MJCF of it, `--model`) hung (`model.hung_spec`), its joint model per joint
+type as `sysid.Parameter`s whose modifiers write the MjSpec, and the loop's latency, which the rollout applies to
+the logged torque. The log is cut into CHUNK_S pieces; each is replayed open loop from its measured first state with the torque the robot
 requested (the soft hold's feedback is in it), delayed and averaged over each physics step so that the
 residual moves smoothly with the latency. The residual: measured minus predicted q and dq at every tick,
 each divided by the encoders' noise. Gauss-Newton (MuJoCo's least squares, all chunks and finite-difference

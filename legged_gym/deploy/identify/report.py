@@ -63,7 +63,8 @@ def profile_of(result: FitResult, log: StandLog, noise) -> dict:
                    "lowstate a lowcmd answers to its torque at the motors. interval95: half-width of the "
                    "simultaneous 95 % interval; identified: inside its bounds with an interval under half "
                    "the value",
-        "fit": {"model": str(result.model.resolve()), "dt_s": result.dt, "heldout_s": result.holdout_s, "chunk_s": result.chunk_s, "iterations": result.iterations,
+        "fit": {"model": str(result.model.resolve()), "dt_s": result.dt, "heldout_s": result.holdout_s,
+                "chunk_s": result.chunk_s, "iterations": result.iterations,
                 "wall_s": round(result.wall_s, 1), "interval_widening": np.round(result.widening, 3).tolist(),
                 "heldout_rms": {"q_default_rad": r.q_before, "q_fitted_rad": r.q_after,
                                 "dq_default_rad_s": r.dq_before, "dq_fitted_rad_s": r.dq_after,
