@@ -13,7 +13,9 @@ the bridge's lowstate thread is stopped and each step publishes its lowstate onc
 PublishLowState, with the step as its tick), waits for the lowcmd that answers it and steps the physics: the same
 run whatever the CPU. `latency_ms` (or lockstep): the bridge's lowcmd subscription is closed and each step hands the
 lowcmd due (`dds_sim.DelayLine`, `latency_ms` after it arrived) to the bridge's own handler, which computes its
-kp and kd terms on the sensors of that step, as a motor driver does.
+kp and kd terms on the sensors of that step, as a motor driver does. `encoder_noise` (lockstep only): each
+published lowstate's q and dq as a Go2's encoders are assumed to read them (`encoders.EncoderNoise`), the
+sensors put back before the physics or the bridge's handler read them again.
 
 Changes to the scene, all stated on the first line: the obstacle course in front of the robot is removed (bars
 1.2 m ahead), and the visual meshes are dropped when the checkout lacks them (a snapshot may; collisions are
@@ -33,6 +35,7 @@ import mujoco
 import numpy as np
 
 from legged_gym.deploy.dds_sim import DelayLine, Track, await_answer, is_damping
+from legged_gym.deploy.encoders import EncoderNoise
 from legged_gym.deploy.export import start_qpos
 from legged_gym.deploy.profile import joint_values
 from legged_gym.deploy.sim2sim import drop_missing_meshes, free_base, hang, set_joints
@@ -100,7 +103,11 @@ class UnitreeStandIn:
     """The scene and Unitree's bridge on `domain`, the robot lying in the export's default pose."""
 
     def __init__(self, sdk, checkout: Path, export_dir: Path, domain: int, lockstep: bool = False,
-                 latency_ms: float = 0.0, profile: Optional[dict] = None, hung: bool = False):
+                 latency_ms: float = 0.0, profile: Optional[dict] = None, hung: bool = False,
+                 encoder_noise: Optional[EncoderNoise] = None):
+        if encoder_noise is not None and not lockstep:
+            raise ConfigError("encoder noise needs --lockstep: in real time the bridge's own thread publishes the "
+                              "sensors as they are.")
         spec = load_spec(export_dir)
         self.model, self.changes = unitree_scene(checkout, profile, hung)
         self.data = mujoco.MjData(self.model)
@@ -120,6 +127,7 @@ class UnitreeStandIn:
         if lockstep:
             self.bridge.lowStateThread.Wait(1.0)
         self.delay, self.track = DelayLine(latency_ms / 1e3), Track(DT)
+        self.encoder_noise, self.rng = encoder_noise, np.random.default_rng(0)
         self.torque_mode = False  # the lowcmd applied is in torque mode (not damping): what the summary records
         self.arrived, self.received = threading.Condition(), 0
         self._sub = sdk.channel.ChannelSubscriber("rt/lowcmd", sdk.LowCmd_)  # beside the bridge's own
@@ -139,7 +147,16 @@ class UnitreeStandIn:
     def _publish(self) -> None:
         """The bridge's lowstate, its tick the step's; 1-based, as the bridge's own thread may have sent tick 0."""
         self.bridge.low_state.tick = self.steps + 1
-        self.bridge.PublishLowState()
+        if self.encoder_noise is None:
+            self.bridge.PublishLowState()
+            return
+        n, sensors = self.bridge.num_motor, self.data.sensordata  # the bridge's layout: q, then dq, per motor
+        true = sensors[:2 * n].copy()
+        sensors[:n], sensors[n:2 * n] = self.encoder_noise.read(true[:n], true[n:], self.rng)
+        try:
+            self.bridge.PublishLowState()
+        finally:
+            sensors[:2 * n] = true
 
     def _apply_due(self) -> None:
         """The lowcmd due at this step, through the bridge's handler (its kp, kd terms on the sensors of now)."""

@@ -24,7 +24,8 @@ terms on the sensors of that moment, as a motor driver does. `--profile <file>`
 simulates the Go2 a robot profile describes (identify_go2.py): its joints and
 motor strength in Unitree's model, and its latency unless --latency_ms is given.
 `--hung` welds the base in the air, the legs in the standing pose: Unitree's Go2
-on a stand, for excite_go2.py.
+on a stand, for excite_go2.py. `--encoder_noise` (with --lockstep) publishes q
+and dq as a Go2's encoders are assumed to read them (legged_gym/deploy/encoders.py).
 """
 
 import argparse
@@ -32,6 +33,7 @@ import signal
 import sys
 from pathlib import Path
 
+from legged_gym.deploy.encoders import EncoderNoise
 from legged_gym.deploy.profile import latency_ms, load_profile
 from legged_gym.deploy.robot_loop import REALTIME_SWITCH_S
 from legged_gym.deploy.unitree import import_sdk
@@ -54,6 +56,7 @@ def main(argv=None) -> int:
                         "default 0, or the profile's")
     p.add_argument("--profile", type=Path, help="a robot profile (identify_go2.py): simulate that Go2")
     p.add_argument("--hung", action="store_true", help="the Go2 on a stand, its feet free (for excite_go2.py)")
+    p.add_argument("--encoder_noise", action="store_true", help="q and dq with a Go2's encoder noise (--lockstep)")
     p.add_argument("--command", type=parse_command, default=[0.0, 0.0, 0.0],
                    help="the command deploy_go2 was given, for the tracking rows of the summary")
     args = p.parse_args(argv)
@@ -66,14 +69,14 @@ def main(argv=None) -> int:
         if args.latency_ms is None:
             args.latency_ms = latency_ms(profile) if profile else 0.0
         sim = UnitreeStandIn(import_sdk(), args.unitree_mujoco, export_dir, args.domain, args.lockstep,
-                             args.latency_ms, profile, args.hung)
+                             args.latency_ms, profile, args.hung, EncoderNoise() if args.encoder_noise else None)
     except ConfigError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: sim.stop.set())
     print(f"unitree_mujoco: {args.unitree_mujoco} on lo, domain {args.domain}"
-          f"{', lockstep' if args.lockstep else ''}, lowcmd applied {args.latency_ms:g} ms late; "
+          f"{', lockstep' if args.lockstep else ''}{', encoder noise' if args.encoder_noise else ''}, lowcmd applied {args.latency_ms:g} ms late; "
           f"{'; '.join(sim.changes)}", flush=True)
     summary = sim.run(args.seconds, args.command)
     print(summary.table(internals=False) if summary.cmd else "no lowcmd: nothing to summarize", flush=True)

@@ -33,6 +33,16 @@ def test_the_delayed_torque_is_the_staircase_averaged_over_each_step():
     assert steps == pytest.approx([1, 1, 1.0, 1.0, 1.0, 1.0, 1.0, 1.5, 2.0, 2.0])
 
 
+def test_the_first_velocity_is_the_models_own_slope_over_its_last_step():
+    """MuJoCo's step moves q by the step x the new velocity: at a step of the tick, the backward difference; on
+    any quartic in time, its slope over the step that ends at the tick."""
+    assert np.allclose(identify_fit.slope_weights(1.0), [0, -1, 1, 0, 0])
+    ticks, step = np.arange(-2, 3) * 0.005, 0.002
+    quartic = np.polynomial.Polynomial([0.3, -1.0, 20.0, 400.0, -9000.0])
+    slope = (quartic(0.0) - quartic(-step)) / step
+    assert np.isclose(identify_fit.slope_weights(step / 0.005) @ quartic(ticks) / step, slope, rtol=1e-9)
+
+
 def test_the_excitation_keeps_its_bounds_and_each_joint_its_own_frequencies():
     cfg = ExcitationCfg(seconds=20.0)
     e = Excitation(cfg, SPEC)
@@ -147,6 +157,13 @@ def test_the_fit_recovers_the_latency_and_predicts_the_held_out_seconds(syntheti
     assert synthetic_fit.residuals.ratio <= 0.5 and synthetic_fit.residuals.dq_after < 0.1  # noise: 0.05 rad/s
 
 
+def test_every_estimate_of_the_synthetic_robot_is_inside_its_interval(synthetic_fit):
+    for e in synthetic_fit.estimates:
+        kind, _, quantity = e.name.partition("_")
+        true = TRUTH.latency_s if e.name == "latency" else TRUTH.values[kind][quantity]
+        assert abs(e.value - true) <= e.interval, (e, true)
+
+
 def test_the_whole_path_over_dds_on_the_hung_stand_in(sdk, tmp_path, capsys):
     from legged_gym.deploy.dds_sim import DDSStandIn
     from legged_gym.deploy.encoders import EncoderNoise
@@ -174,8 +191,9 @@ def test_the_whole_path_over_dds_on_the_hung_stand_in(sdk, tmp_path, capsys):
 
 def test_the_whole_path_over_dds_on_unitree_mujoco_recovers_its_robot(sdk, known_robot, known_robot_file, tmp_path,
                                                                        capsys):
-    """Unitree's simulator hung with a known robot's joints, 10 s of excitation in lockstep, the fit on Unitree's
-    MJCF at its own 5 ms step. The loop's latency there: the profile's, plus the bridge's lowstate one step stale."""
+    """Unitree's simulator hung with a known robot's joints, its encoders with a Go2's noise, 10 s of excitation
+    in lockstep, the fit on Unitree's MJCF at its own 5 ms step: every value inside its interval. The loop's
+    latency there: the profile's, plus the bridge's lowstate one step stale."""
     import json
     import os
     import signal
@@ -188,7 +206,8 @@ def test_the_whole_path_over_dds_on_unitree_mujoco_recovers_its_robot(sdk, known
         pytest.skip("set UNITREE_MUJOCO to a unitreerobotics/unitree_mujoco checkout to rehearse against it")
     domain = own_domain()
     sim, _ = start_stand_in(["--unitree_mujoco", checkout, "--policy", str(POLICY), "--domain", str(domain),
-                             "--hung", "--lockstep", "--profile", str(known_robot_file), "--seconds", "60"],
+                             "--hung", "--lockstep", "--encoder_noise", "--profile", str(known_robot_file),
+                             "--seconds", "60"],
                             "unitree_mujoco_sim", pin=False)
     log = RunLogWriter(tmp_path / "stand.mcap", run_metadata(POLICY, SPEC))
     try:
@@ -208,6 +227,7 @@ def test_the_whole_path_over_dds_on_unitree_mujoco_recovers_its_robot(sdk, known
     for kind, values in known_robot["joints"].items():
         for quantity, tolerance in (("damping", 0.10), ("friction_loss", 0.10), ("motor_strength", 0.10),
                                     ("armature", 0.25)):
-            true, got = values[quantity]["value"], fitted["joints"][kind][quantity]["value"]
-            assert abs(got - true) <= tolerance * true, (kind, quantity, got, true)
-    assert abs(fitted["latency"]["value"] - (known_robot["latency"]["value"] + DT * 1e3)) <= 2.5
+            true, got = values[quantity]["value"], fitted["joints"][kind][quantity]
+            assert abs(got["value"] - true) <= min(tolerance * true, got["interval95"]), (kind, quantity, got, true)
+    latency = fitted["latency"]
+    assert abs(latency["value"] - (known_robot["latency"]["value"] + DT * 1e3)) <= min(2.5, latency["interval95"])

@@ -107,6 +107,13 @@ def at_ticks(state: np.ndarray, ticks_t: np.ndarray, columns: np.ndarray) -> np.
     return state[i - 1][:, columns] * (1 - w) + state[i][:, columns] * w
 
 
+def slope_weights(step: float) -> np.ndarray:
+    """The weights on q at ticks -2..2 that sum to p(0) - p(-step), p the quartic through them (`step` in ticks)."""
+    ticks = np.arange(-2, 3)
+    at_step_back = [np.prod([(-step - u) / (i - u) for u in ticks if u != i]) for i in ticks]
+    return (ticks == 0) - np.array(at_step_back)
+
+
 @dataclass
 class Problem:
     """One log's fit: the chunks as sysid trajectories, and the rollout and residual the fit runs on them."""
@@ -136,14 +143,19 @@ class Problem:
         return float(np.hypot(self.noise.q_std, self.noise.dq_std * self.cuts.ticks * self.log.tick_dt / 2))
 
     def first_velocity(self, s: int) -> np.ndarray:
-        """A chunk's first dq: the measured one and q's five-point derivative, weighted by their noise. A first
-        velocity off by the encoders' 0.05 rad/s biases the fit (a lighter rotor forgets it sooner: armature
-        1 % low on 60 s); the derivative is about 3x less noisy, and exact up to q's fourth power in time."""
+        """A chunk's first dq: the measured one and the one q implies, weighted by their noise. What q implies is
+        the model's own velocity: MuJoCo's step moves q by `dt` x the new velocity, so a state's velocity is q's
+        slope over the step that ended at it, (q(t) - q(t - dt)) / dt, q between ticks from the quartic through
+        the five ticks around t. At a step of the tick (a simulator's log at its own step) that is the backward
+        difference, exact; at a short one, q's derivative half a step back. A first velocity off by the encoders'
+        0.05 rad/s biases the fit (a lighter rotor forgets it sooner: armature 1 % low on 60 s); q's centred
+        derivative is not the model's velocity: at a 5 ms step it biased a latency by 0.4 ms."""
         log = self.log
-        dt = (log.t[s + 2] - log.t[s - 2]) / 4
-        derivative = (log.q[s - 2] - 8 * log.q[s - 1] + 8 * log.q[s + 1] - log.q[s + 2]) / (12 * dt)
-        var_derivative, var_measured = 130 / 144 * self.noise.q_std ** 2 / dt ** 2, self.noise.dq_std ** 2
-        return (derivative * var_measured + log.dq[s] * var_derivative) / (var_measured + var_derivative)
+        tick = (log.t[s + 2] - log.t[s - 2]) / 4
+        weights = slope_weights(self.dt / tick) / self.dt
+        implied = weights @ log.q[s - 2:s + 3]
+        var_implied, var_measured = float(weights @ weights) * self.noise.q_std ** 2, self.noise.dq_std ** 2
+        return (implied * var_measured + log.dq[s] * var_implied) / (var_measured + var_implied)
 
     @property
     def steps(self) -> int:
