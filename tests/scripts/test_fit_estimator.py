@@ -76,7 +76,7 @@ def test_a_policy_trained_with_latency_is_fitted_with_that_latency():
     args = fit_estimator.parse_args(["--task", "go2_sata_robot", "--pretrained", "--num_envs", "2", "--sim_threads",
                                      "1", "--set", "terrain.mesh_type=plane"])
     env, _, _ = estimator_fit.load_export(*policies.from_command_line(args))
-    assert env.latency_range == (0, 5)  # the 0-25 ms its deploy.json says it was trained for
+    assert env.latency_range == (0, 6)  # the 0-30 ms its deploy.json says it was trained for
     args = fit_estimator.parse_args(fit_args("logs", "--pretrained"))
     env, _, _ = estimator_fit.load_export(*policies.from_command_line(args))
     assert env.latency_range == (0, 0)  # go2_sata was trained with none

@@ -33,21 +33,18 @@
         <geom group="3" rgba="0.8 0.2 0.2 0.4"/>
       </default>
       <default class="visual">
-        <geom group="2"/>
+        <geom type="mesh" group="2"/>
       </default>
     </default>
   </default>
 
   <asset>
+    <texture type="skybox" colorspace="auto" name="sky" builtin="gradient" rgb1="0.62 0.78 0.94" rgb2="0.95 0.97 1" width="256" height="1536"/>
     <texture type="2d" colorspace="auto" name="grid" builtin="checker" rgb1="0.55 0.6 0.65" rgb2="0.42 0.47 0.52" width="64" height="64"/>
-    <material name="body" rgba="0.2 0.2 0.22 1"/>
-    <material name="head" rgba="0.35 0.35 0.38 1"/>
-    <material name="hip" rgba="0.55 0.55 0.58 1"/>
-    <material name="thigh_left" rgba="1 0.55 0.1 1"/>
-    <material name="calf_left" rgba="0.85 0.4 0.05 1"/>
-    <material name="thigh_right" rgba="0.15 0.6 0.9 1"/>
-    <material name="calf_right" rgba="0.1 0.45 0.75 1"/>
-    <material name="foot" rgba="0.05 0.05 0.05 1"/>
+    <material name="black" specular="0.3" shininess="0.4" rgba="0.06 0.06 0.07 1"/>
+    <material name="white" specular="0.3" shininess="0.4" rgba="0.92 0.92 0.92 1"/>
+    <material name="gray" specular="0.4" rgba="0.67 0.69 0.77 1"/>
+    <material name="metal" specular="0.6" shininess="0.7" rgba="0.88 0.9 0.9 1"/>
     <material name="grid" texture="grid" texuniform="true"/>
   </asset>
 
@@ -57,31 +54,25 @@
     <body name="base" childclass="go2" pos="0 0 0.35">
       <inertial pos="0.021112 0 -0.005366" quat="-0.000543471 0.713435 -0.00173769 0.700719" mass="6.921" diaginertia="0.107027 0.0980771 0.0244531"/>
       <joint name="root" type="free" solreflimit="0.02" solimplimit="0.9 0.95" armature="0" damping="0"/>
-      <geom name="base_collision" class="collision" size="0.1881 0.04675 0.057" type="box" mass="0"/>
-      <geom name="head_collision" class="collision" size="0.047 0.0342345" pos="0.289 0 -0.026" quat="0.0585209 0 0.998286 0" type="capsule" mass="0"/>
-      <geom class="visual" size="0.1881 0.04675 0.057" type="box" mass="0" material="body"/>
-      <geom class="visual" size="0.047 0.0342345" pos="0.289 0 -0.026" quat="0.0585209 0 0.998286 0" type="capsule" mass="0" material="head"/>
+      <geom name="base_collision" class="collision" size="0.1881 0.04675 0.057" type="box" group="2" rgba="0.7 0.72 0.78 1" mass="0"/>
+      <geom name="head_collision" class="collision" size="0.047 0.0342345" pos="0.289 0 -0.026" quat="0.0585209 0 0.998286 0" type="capsule" group="2" rgba="0.7 0.72 0.78 1" mass="0"/>
       <site name="imu" size="0.01" pos="-0.02557 0 0.04232"/>
       <camera name="track" quat="0.828067 0.560629 0 0" pos="0 -2 0.8" mode="trackcom"/>
       <body name="FL_hip" pos="0.1934 0.0465 0">
         <inertial pos="-0.0054 0.00194 -0.000105" quat="0.497014 0.499245 0.505462 0.498237" mass="0.678" diaginertia="0.00088403 0.000596003 0.000479967"/>
         <joint name="FL_hip_joint" class="hip"/>
-        <geom name="FL_hip_collision" class="collision" size="0.046 0.02" pos="0 0.08 0" quat="0.707107 -0.707107 0 0" type="cylinder" mass="0"/>
-        <geom class="visual" size="0.046 0.02" pos="0 0.08 0" quat="0.707107 -0.707107 0 0" type="cylinder" mass="0" material="hip"/>
+        <geom name="FL_hip_collision" class="collision" size="0.046 0.02" pos="0 0.08 0" quat="0.707107 -0.707107 0 0" type="cylinder" group="2" rgba="0.7 0.72 0.78 1" mass="0"/>
         <body name="FL_thigh" pos="0 0.0955 0">
           <inertial pos="-0.00374 -0.0223 -0.0327" quat="0.829533 0.0847635 -0.0200632 0.551623" mass="1.152" diaginertia="0.00594973 0.00584149 0.000878787"/>
-          <joint name="FL_thigh_joint" class="thigh_front" range="0 1.5"/>
-          <geom name="FL_thigh_collision" class="collision" size="0.017 0.01225 0.055" pos="0 0 -0.1065" type="box" mass="0"/>
-          <geom class="visual" size="0.02 0.1065" pos="0 0 -0.1065" type="capsule" mass="0" material="thigh_left"/>
+          <joint name="FL_thigh_joint" class="thigh_front"/>
+          <geom name="FL_thigh_collision" class="collision" size="0.017 0.01225 0.055" pos="0 0 -0.1065" type="box" group="2" rgba="0.7 0.72 0.78 1" mass="0"/>
           <body name="FL_calf" pos="0 0 -0.213">
             <inertial pos="0.00548 -0.000975 -0.115" quat="0.715503 -0.00296114 -0.00858043 0.698551" mass="0.154" diaginertia="0.00110008 0.00108027 3.25534e-05"/>
             <joint name="FL_calf_joint" class="calf"/>
-            <geom name="FL_calf_collision" class="collision" size="0.013 0.0901138" pos="0.0085 0 -0.0905" quat="0.998296 0 -0.0583591 0" type="capsule" mass="0"/>
-            <geom class="visual" size="0.013 0.0901138" pos="0.0085 0 -0.0905" quat="0.998296 0 -0.0583591 0" type="capsule" mass="0" material="calf_left"/>
+            <geom name="FL_calf_collision" class="collision" size="0.013 0.0901138" pos="0.0085 0 -0.0905" quat="0.998296 0 -0.0583591 0" type="capsule" group="2" rgba="0.7 0.72 0.78 1" mass="0"/>
             <body name="FL_foot" pos="0 0 -0.213">
               <inertial pos="0 0 0" mass="0.04" diaginertia="9.6e-06 9.6e-06 9.6e-06"/>
-              <geom name="FL_foot_collision" class="collision" size="0.022" mass="0"/>
-              <geom class="visual" size="0.022" mass="0" material="foot"/>
+              <geom name="FL_foot_collision" class="collision" size="0.022" group="2" rgba="0.7 0.72 0.78 1" mass="0"/>
             </body>
           </body>
         </body>
@@ -89,22 +80,18 @@
       <body name="FR_hip" pos="0.1934 -0.0465 0">
         <inertial pos="-0.0054 -0.00194 -0.000105" quat="0.498237 0.505462 0.499245 0.497014" mass="0.678" diaginertia="0.00088403 0.000596003 0.000479967"/>
         <joint name="FR_hip_joint" class="hip"/>
-        <geom name="FR_hip_collision" class="collision" size="0.046 0.02" pos="0 -0.08 0" quat="0.707107 -0.707107 0 0" type="cylinder" mass="0"/>
-        <geom class="visual" size="0.046 0.02" pos="0 -0.08 0" quat="0.707107 -0.707107 0 0" type="cylinder" mass="0" material="hip"/>
+        <geom name="FR_hip_collision" class="collision" size="0.046 0.02" pos="0 -0.08 0" quat="0.707107 -0.707107 0 0" type="cylinder" group="2" rgba="0.7 0.72 0.78 1" mass="0"/>
         <body name="FR_thigh" pos="0 -0.0955 0">
           <inertial pos="-0.00374 0.0223 -0.0327" quat="0.551623 -0.0200632 0.0847635 0.829533" mass="1.152" diaginertia="0.00594973 0.00584149 0.000878787"/>
-          <joint name="FR_thigh_joint" class="thigh_front" range="0 1.5"/>
-          <geom name="FR_thigh_collision" class="collision" size="0.017 0.01225 0.055" pos="0 0 -0.1065" type="box" mass="0"/>
-          <geom class="visual" size="0.02 0.1065" pos="0 0 -0.1065" type="capsule" mass="0" material="thigh_right"/>
+          <joint name="FR_thigh_joint" class="thigh_front"/>
+          <geom name="FR_thigh_collision" class="collision" size="0.017 0.01225 0.055" pos="0 0 -0.1065" type="box" group="2" rgba="0.7 0.72 0.78 1" mass="0"/>
           <body name="FR_calf" pos="0 0 -0.213">
             <inertial pos="0.00548 0.000975 -0.115" quat="0.698551 -0.00858043 -0.00296114 0.715503" mass="0.154" diaginertia="0.00110008 0.00108027 3.25534e-05"/>
             <joint name="FR_calf_joint" class="calf"/>
-            <geom name="FR_calf_collision" class="collision" size="0.013 0.0901138" pos="0.0085 0 -0.0905" quat="0.998296 0 -0.0583591 0" type="capsule" mass="0"/>
-            <geom class="visual" size="0.013 0.0901138" pos="0.0085 0 -0.0905" quat="0.998296 0 -0.0583591 0" type="capsule" mass="0" material="calf_right"/>
+            <geom name="FR_calf_collision" class="collision" size="0.013 0.0901138" pos="0.0085 0 -0.0905" quat="0.998296 0 -0.0583591 0" type="capsule" group="2" rgba="0.7 0.72 0.78 1" mass="0"/>
             <body name="FR_foot" pos="0 0 -0.213">
               <inertial pos="0 0 0" mass="0.04" diaginertia="9.6e-06 9.6e-06 9.6e-06"/>
-              <geom name="FR_foot_collision" class="collision" size="0.022" mass="0"/>
-              <geom class="visual" size="0.022" mass="0" material="foot"/>
+              <geom name="FR_foot_collision" class="collision" size="0.022" group="2" rgba="0.7 0.72 0.78 1" mass="0"/>
             </body>
           </body>
         </body>
@@ -112,22 +99,18 @@
       <body name="RL_hip" pos="-0.1934 0.0465 0">
         <inertial pos="0.0054 0.00194 -0.000105" quat="0.505462 0.498237 0.497014 0.499245" mass="0.678" diaginertia="0.00088403 0.000596003 0.000479967"/>
         <joint name="RL_hip_joint" class="hip"/>
-        <geom name="RL_hip_collision" class="collision" size="0.046 0.02" pos="0 0.08 0" quat="0.707107 -0.707107 0 0" type="cylinder" mass="0"/>
-        <geom class="visual" size="0.046 0.02" pos="0 0.08 0" quat="0.707107 -0.707107 0 0" type="cylinder" mass="0" material="hip"/>
+        <geom name="RL_hip_collision" class="collision" size="0.046 0.02" pos="0 0.08 0" quat="0.707107 -0.707107 0 0" type="cylinder" group="2" rgba="0.7 0.72 0.78 1" mass="0"/>
         <body name="RL_thigh" pos="0 0.0955 0">
           <inertial pos="-0.00374 -0.0223 -0.0327" quat="0.829533 0.0847635 -0.0200632 0.551623" mass="1.152" diaginertia="0.00594973 0.00584149 0.000878787"/>
-          <joint name="RL_thigh_joint" class="thigh_rear" range="0 2"/>
-          <geom name="RL_thigh_collision" class="collision" size="0.017 0.01225 0.055" pos="0 0 -0.1065" type="box" mass="0"/>
-          <geom class="visual" size="0.02 0.1065" pos="0 0 -0.1065" type="capsule" mass="0" material="thigh_left"/>
+          <joint name="RL_thigh_joint" class="thigh_rear"/>
+          <geom name="RL_thigh_collision" class="collision" size="0.017 0.01225 0.055" pos="0 0 -0.1065" type="box" group="2" rgba="0.7 0.72 0.78 1" mass="0"/>
           <body name="RL_calf" pos="0 0 -0.213">
             <inertial pos="0.00548 -0.000975 -0.115" quat="0.715503 -0.00296114 -0.00858043 0.698551" mass="0.154" diaginertia="0.00110008 0.00108027 3.25534e-05"/>
             <joint name="RL_calf_joint" class="calf"/>
-            <geom name="RL_calf_collision" class="collision" size="0.013 0.0901138" pos="0.0085 0 -0.0905" quat="0.998296 0 -0.0583591 0" type="capsule" mass="0"/>
-            <geom class="visual" size="0.013 0.0901138" pos="0.0085 0 -0.0905" quat="0.998296 0 -0.0583591 0" type="capsule" mass="0" material="calf_left"/>
+            <geom name="RL_calf_collision" class="collision" size="0.013 0.0901138" pos="0.0085 0 -0.0905" quat="0.998296 0 -0.0583591 0" type="capsule" group="2" rgba="0.7 0.72 0.78 1" mass="0"/>
             <body name="RL_foot" pos="0 0 -0.213">
               <inertial pos="0 0 0" mass="0.04" diaginertia="9.6e-06 9.6e-06 9.6e-06"/>
-              <geom name="RL_foot_collision" class="collision" size="0.022" mass="0"/>
-              <geom class="visual" size="0.022" mass="0" material="foot"/>
+              <geom name="RL_foot_collision" class="collision" size="0.022" group="2" rgba="0.7 0.72 0.78 1" mass="0"/>
             </body>
           </body>
         </body>
@@ -135,22 +118,18 @@
       <body name="RR_hip" pos="-0.1934 -0.0465 0">
         <inertial pos="0.0054 -0.00194 -0.000105" quat="0.499245 0.497014 0.498237 0.505462" mass="0.678" diaginertia="0.00088403 0.000596003 0.000479967"/>
         <joint name="RR_hip_joint" class="hip"/>
-        <geom name="RR_hip_collision" class="collision" size="0.046 0.02" pos="0 -0.08 0" quat="0.707107 -0.707107 0 0" type="cylinder" mass="0"/>
-        <geom class="visual" size="0.046 0.02" pos="0 -0.08 0" quat="0.707107 -0.707107 0 0" type="cylinder" mass="0" material="hip"/>
+        <geom name="RR_hip_collision" class="collision" size="0.046 0.02" pos="0 -0.08 0" quat="0.707107 -0.707107 0 0" type="cylinder" group="2" rgba="0.7 0.72 0.78 1" mass="0"/>
         <body name="RR_thigh" pos="0 -0.0955 0">
           <inertial pos="-0.00374 0.0223 -0.0327" quat="0.551623 -0.0200632 0.0847635 0.829533" mass="1.152" diaginertia="0.00594973 0.00584149 0.000878787"/>
-          <joint name="RR_thigh_joint" class="thigh_rear" range="0 2"/>
-          <geom name="RR_thigh_collision" class="collision" size="0.017 0.01225 0.055" pos="0 0 -0.1065" type="box" mass="0"/>
-          <geom class="visual" size="0.02 0.1065" pos="0 0 -0.1065" type="capsule" mass="0" material="thigh_right"/>
+          <joint name="RR_thigh_joint" class="thigh_rear"/>
+          <geom name="RR_thigh_collision" class="collision" size="0.017 0.01225 0.055" pos="0 0 -0.1065" type="box" group="2" rgba="0.7 0.72 0.78 1" mass="0"/>
           <body name="RR_calf" pos="0 0 -0.213">
             <inertial pos="0.00548 0.000975 -0.115" quat="0.698551 -0.00858043 -0.00296114 0.715503" mass="0.154" diaginertia="0.00110008 0.00108027 3.25534e-05"/>
             <joint name="RR_calf_joint" class="calf"/>
-            <geom name="RR_calf_collision" class="collision" size="0.013 0.0901138" pos="0.0085 0 -0.0905" quat="0.998296 0 -0.0583591 0" type="capsule" mass="0"/>
-            <geom class="visual" size="0.013 0.0901138" pos="0.0085 0 -0.0905" quat="0.998296 0 -0.0583591 0" type="capsule" mass="0" material="calf_right"/>
+            <geom name="RR_calf_collision" class="collision" size="0.013 0.0901138" pos="0.0085 0 -0.0905" quat="0.998296 0 -0.0583591 0" type="capsule" group="2" rgba="0.7 0.72 0.78 1" mass="0"/>
             <body name="RR_foot" pos="0 0 -0.213">
               <inertial pos="0 0 0" mass="0.04" diaginertia="9.6e-06 9.6e-06 9.6e-06"/>
-              <geom name="RR_foot_collision" class="collision" size="0.022" mass="0"/>
-              <geom class="visual" size="0.022" mass="0" material="foot"/>
+              <geom name="RR_foot_collision" class="collision" size="0.022" group="2" rgba="0.7 0.72 0.78 1" mass="0"/>
             </body>
           </body>
         </body>

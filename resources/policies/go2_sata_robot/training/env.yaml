@@ -5,7 +5,7 @@ env:
   clip_actions: 100.0
 sim:
   dt: 0.005
-  threads: 0
+  threads: 2
   solver_iterations: null
   ls_iterations: null
 terrain:
@@ -21,6 +21,9 @@ terrain:
   platform_size: 2.0
   smooth_slope_fraction: 0.2
   spawn_spread: 0.8
+  layout: random
+  spawn: random
+  seed: null
   friction: 1.0
   contact_solref:
   - 0.02
@@ -31,7 +34,7 @@ terrain:
   - 3.0
   ceiling_friction: 0.1
 asset:
-  file: "{LEGGED_GYM_ROOT_DIR}/resources/robots/go2/go2.xml"
+  file: '{LEGGED_GYM_ROOT_DIR}/resources/robots/go2/go2.xml'
   base_body: base
   hip_range:
   - -1.0472
@@ -45,9 +48,13 @@ asset:
   calf_range:
   - -2.7227
   - -0.83776
-  termination_margin: 0.05
+  termination_margin: null
   termination_hold_s: 0.05
+  termination_margin_grows: false
+  termination_from_steps: 0
   soft_limit_fraction: 0.9
+  mechanical_stops: true
+  mechanical_stops_from_steps: 14400
 init_state:
   base_height: 0.1
   hip: 0.1
@@ -76,8 +83,9 @@ actuator:
 latency:
   substeps:
   - 0
-  - 5
-  ramp_steps: 0
+  - 6
+  ramp_steps: 7200
+  ramp_start_steps: 14400
   trained: null
 growth:
   k: 0.00012
@@ -87,6 +95,16 @@ growth:
   f_start: 100.0
   f_end: 200.0
   fixed_G: null
+turning:
+  from_steps: 14400
+  tracking_yaw: 25.0
+  walking_tracking_yaw: 25.0
+  tracking_x: 20.0
+  tracking_y: 10.0
+  joint_limits: -20.0
+  max_turn_accel: 1.0
+  min_lin_vel_norm: 0.25
+  pure_turn_share: 0.0
 commands:
   resampling_time_s: 5.0
   lin_vel_x:
@@ -98,7 +116,9 @@ commands:
   ang_vel_yaw:
   - -1.5
   - 1.5
-  min_lin_vel_norm: 0.25
+  min_lin_vel_norm: 0.0
+  pure_turn_share: 0.0
+  max_turn_accel: 0.0
 domain_rand:
   added_mass_range:
   - -1.0
@@ -116,7 +136,7 @@ domain_rand:
   - -0.0625
   - 0.3125
   friction_range:
-  - 0.5
+  - 0.4
   - 1.25
   push_robots: true
   push_interval_s: 4.0
@@ -125,6 +145,26 @@ domain_rand:
   init_fatigue: 0.2
   action_loss_prob: 0.1
   obs_loss_prob: 0.1
+  joint_dynamics:
+    randomize: true
+    profile: null
+    profile_spread: 0.2
+    damping_range:
+    - 0.01
+    - 2.5
+    log_damping: true
+    friction_range:
+    - 0.0
+    - 0.3
+    armature_range:
+    - 0.005
+    - 0.02
+    motor_strength_range:
+    - 0.9
+    - 1.1
+    nominal_share: 0.0
+    ramp_start_steps: 21600
+    ramp_steps: 7200
 obs_scales:
   lin_vel: 2.0
   ang_vel: 0.25
@@ -148,7 +188,7 @@ rewards:
   scales:
     tracking_x: 10.0
     tracking_y: 5.0
-    tracking_yaw: 25.0
+    tracking_yaw: 5.0
     base_height: 5.0
     roll: -5.0
     vertical_vel: -5.0
@@ -160,6 +200,7 @@ rewards:
   base_height_target: 0.3
   tracking_sharpness: 4.0
   only_positive: false
+  pure_turn_tracking_yaw: 0.0
 estimator:
   history_length: 11
 name: go2_sata_robot

@@ -1,9 +1,9 @@
 runner:
   num_steps_per_env: 24
-  max_iterations: 300
+  max_iterations: 150
   save_interval: 50
-  experiment_name: go2_sata_robot
-  run_name: from_robot1200_ent0_4096
+  experiment_name: robot_ft
+  run_name: lat30b
   dist_timeout_s: 300.0
   torch_compile_mode: default
   logger: tensorboard
@@ -11,7 +11,9 @@ algorithm:
   num_learning_epochs: 5
   num_mini_batches: 4
   clip_param: 0.2
-  entropy_coef: 0.0
+  entropy_coef: 0.01
+  entropy_decay: none
+  entropy_off_from_steps: 28800
   value_loss_coef: 1.0
   use_clipped_value_loss: true
   learning_rate: 0.001
@@ -44,4 +46,7 @@ estimator:
   num_epochs: 1
   num_mini_batches: 4
   train_velocity_source: simulator
+symmetry:
+  mode: none
+  mirror_loss_coeff: 1.0
 seed: 1
