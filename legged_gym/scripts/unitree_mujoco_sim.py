@@ -76,8 +76,8 @@ def main(argv=None) -> int:
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: sim.stop.set())
     print(f"unitree_mujoco: {args.unitree_mujoco} on lo, domain {args.domain}"
-          f"{', lockstep' if args.lockstep else ''}{', encoder noise' if args.encoder_noise else ''}, lowcmd applied {args.latency_ms:g} ms late; "
-          f"{'; '.join(sim.changes)}", flush=True)
+          f"{', lockstep' if args.lockstep else ''}{', encoder noise' if args.encoder_noise else ''}, "
+          f"lowcmd applied {args.latency_ms:g} ms late; {'; '.join(sim.changes)}", flush=True)
     summary = sim.run(args.seconds, args.command)
     print(summary.table(internals=False) if summary.cmd else "no lowcmd: nothing to summarize", flush=True)
     print(f"base height, highest: {sim.highest:.3f} m", flush=True)

@@ -2,10 +2,10 @@
 
 The model: the export's Go2 (or another MJCF of it, `--model`) hung (`model.hung_spec`), its joint model per joint
 type as `sysid.Parameter`s whose modifiers write the MjSpec, and the loop's latency, which the rollout applies to
-the logged torque. The log is cut into CHUNK_S pieces; each is replayed open loop from its measured first state with the torque the robot
-requested (the soft hold's feedback is in it), delayed and averaged over each physics step so that the
-residual moves smoothly with the latency. The residual: measured minus predicted q and dq at every tick,
-each divided by the encoders' noise. Gauss-Newton (MuJoCo's least squares, all chunks and finite-difference
+the logged torque. The log is cut into CHUNK_S pieces; each is replayed open loop from its measured first state
+with the torque the robot requested (the soft hold's feedback is in it), delayed and averaged over each physics
+step so that the residual moves smoothly with the latency. The residual: measured minus predicted q and dq at
+every tick, each divided by the encoders' noise. Gauss-Newton (MuJoCo's least squares, all chunks and finite-difference
 columns in one batched rollout) from the default model: the export's joint model at the middle of its trained
 latency; first on every COARSE_EVERY-th chunk (a quarter of the cost per iteration, most of the way), then on
 all of them. The last `holdout_s` of the log is never fitted: the residual there, before and after, says whether
